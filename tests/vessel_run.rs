@@ -1,4 +1,4 @@
-//! A short normal-artery run at 32×128 (cases/vessel/normal_quick.toml, 0.3 s: the systolic
+//! A short normal-artery run at 32×128 (cases/normal_quick.toml, 0.3 s: the systolic
 //! rise and fall of the first beat): it stays stable, the lumen area between the driving
 //! regions changes as the measured fluxes say (mass balance), and the diameter follows the
 //! transmural pressure. Runs in ≈ 15 s in release.
@@ -63,7 +63,7 @@ fn normal_artery_short_run() {
         "output.series_every=5".to_string(),
     ];
     let loaded =
-        load_scene(Path::new("cases/vessel/normal_quick.toml"), &overrides).expect("scene loads");
+        load_scene(Path::new("cases/normal_quick.toml"), &overrides).expect("scene loads");
     let model = Model::from_scene(&loaded).expect("model builds");
     let opts = RunOptions {
         out_dir: dir.path().to_path_buf(),
