@@ -29,6 +29,10 @@ pub struct StructureEffect {
     pub force: String,
     pub detail: String,
     pub limit: Option<DtLimit>,
+    /// The speed the curve's initial strain can drive (cm/s), an upper estimate: the largest
+    /// initial force density over √(k m_f) for each force of stiffness k, m_f = ρ × kernel
+    /// width. Only the run's blow-up test reads it.
+    pub initial_speed: f64,
 }
 
 /// A velocity inlet on one side or one segment of a side.
@@ -114,6 +118,8 @@ pub enum Effect {
     Feedback {
         beta: f64,
         target: String,
+        /// τ_q in s when the scene gives it; `None`: the column's inertial time (run time).
+        response_time: Option<f64>,
     },
 }
 
@@ -202,8 +208,17 @@ impl Effect {
             Effect::Driving { alpha, desired } => {
                 format!("α = {alpha:.3e} g/(cm³·s), exact exponential relaxation towards {desired}")
             }
-            Effect::Feedback { beta, target } => {
-                format!("Q_dw = Q_up − β(p̃ − (p_in − p_ex)), β = {beta:.3e} cm²/(s·dyn/cm²), p̃ from {target}")
+            Effect::Feedback {
+                beta,
+                target,
+                response_time,
+            } => {
+                let tau = match response_time {
+                    Some(t) if *t == 0.0 => "applied at once (τ_q = 0)".to_string(),
+                    Some(t) => format!("Q_dw relaxes over τ_q = {t:.3e} s"),
+                    None => "Q_dw relaxes over the column's inertial time τ_q = βρL/(2R_dw)".into(),
+                };
+                format!("Q_dw = Q_up − β(p̃ − (p_in − p_ex)), β = {beta:.3e} cm²/(s·dyn/cm²), p̃ from {target}; {tau}")
             }
         }
     }
@@ -384,6 +399,7 @@ impl Model {
             effects.push(Effect::Feedback {
                 beta: f.beta,
                 target: f.pressure_waveform.clone(),
+                response_time: f.response_time,
             });
         }
         let waveform_error = |key: &str, message: String| SceneError {
@@ -442,6 +458,7 @@ impl Model {
         for e in &self.effects {
             match e {
                 Effect::Inlet(i) => u = u.max(i.velocity.abs()),
+                Effect::Structure(st) => u = u.max(st.initial_speed),
                 Effect::BodyForce {
                     value, frequency, ..
                 } => {
@@ -587,12 +604,28 @@ fn structure_effects(scene: &Scene, grid: &Grid, s: &crate::structures::Structur
             ctx.ds_min,
             kernel.name()
         );
+        // A force of stiffness k moves the fluid within the kernel's reach (mass m_f) at up to
+        // |F|/(m_f ω) with ω = √(k/m_f) = 2/dt_limit: that bounds the speed the initial strain
+        // can drive. Dissipative and limit-free forces add nothing.
+        let fluid_mass = scene.fluid.density * kernel.support() as f64 * grid.h();
+        let rest = vec![[0.0; 2]; curve.len()];
+        let initial_speed = build_forces(curve)
+            .iter()
+            .filter_map(|f| {
+                let limit = f.dt_limit(&ctx)?;
+                let mut force = vec![[0.0; 2]; curve.len()];
+                f.accumulate(curve, &curve.x, &rest, &mut force);
+                let peak = force.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+                Some(peak * limit.dt / (2.0 * fluid_mass))
+            })
+            .fold(0.0, f64::max);
         for f in build_forces(curve) {
             out.push(Effect::Structure(StructureEffect {
                 structure: curve.name.clone(),
                 force: f.name().to_string(),
                 detail: detail.clone(),
                 limit: f.dt_limit(&ctx),
+                initial_speed,
             }));
         }
         if let Some(p) = PenaltyMass::from_curve(curve, penalty_stiffness(scene)) {
@@ -602,6 +635,7 @@ fn structure_effects(scene: &Scene, grid: &Grid, s: &crate::structures::Structur
                 force: "penalty mass".into(),
                 detail: format!("{detail}, K = {:.3e} dyn/cm³", p.k),
                 limit: p.dt_limit(&ctx),
+                initial_speed,
             }));
         }
     }

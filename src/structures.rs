@@ -95,14 +95,7 @@ fn structure_curve(s: &StructureSpec, h: f64) -> Result<Curve, String> {
     }
     let mut curve = shape_curve(&s.name, &s.shape, ds)?;
     if let Some(reference) = &s.reference {
-        let z = shape_curve(&s.name, reference, ds)?;
-        if z.len() != curve.len() {
-            return Err(format!(
-                "the reference shape has {} points at this spacing, the initial shape {}: give shapes of equal length",
-                z.len(),
-                curve.len()
-            ));
-        }
+        let z = reference_curve(&s.name, reference, ds, curve.len())?;
         curve.z = z.x;
     }
     Ok(curve.with_uniform(SegmentCoefficients {
@@ -113,6 +106,34 @@ fn structure_curve(s: &StructureSpec, h: f64) -> Result<Curve, String> {
         rest_ratio: s.rest_ratio,
         mass: s.mass,
     }))
+}
+
+/// The reference shape Z resampled to exactly `n` points (the initial shape's count), so a
+/// reference of another length — a pre-stressed or pre-loaded wall — pairs point by point
+/// with the initial shape in arclength order.
+fn reference_curve(name: &str, shape: &CurveShapeSpec, ds: f64, n: usize) -> Result<Curve, String> {
+    let first = shape_curve(name, shape, ds)?;
+    if first.len() == n {
+        return Ok(first);
+    }
+    // The samplers' point count falls monotonically with the spacing: bisect on it, starting
+    // from the spacing that gives the reference's own length over n points.
+    let perimeter: f64 = first.ds.iter().sum();
+    let guess = perimeter / n as f64;
+    let (mut lo, mut hi) = (0.5 * guess, 2.0 * guess);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        let z = shape_curve(name, shape, mid)?;
+        match z.len().cmp(&n) {
+            std::cmp::Ordering::Equal => return Ok(z),
+            std::cmp::Ordering::Greater => lo = mid,
+            std::cmp::Ordering::Less => hi = mid,
+        }
+    }
+    Err(format!(
+        "the reference shape cannot be resampled to the initial shape's {n} points (it has {} at this spacing)",
+        first.len()
+    ))
 }
 
 /// Coefficients of one vessel segment kind: the artery carries Table 1's values; bridges are

@@ -57,6 +57,25 @@ impl PressureFeedback {
         center_velocity(self.outflow(q_up, p_target, p_in, p_ex), self.half_width_dw)
     }
 
+    /// One step of Ω_dw's flux towards Eq. 18's value `q_feedback` from its current `q_now`:
+    /// dQ/dt = (Q_fb − Q)/τ_q by backward Euler, so τ_q = 0 applies Eq. 18 at once.
+    ///
+    /// **Why relax.** The probe pressure includes the column's inertial response
+    /// −I dQ_dw/dt (I = ρL/(2R): the column of length L between Ω_in and Ω_dw). Applied at once,
+    /// a step change δQ shows next step as −I δQ/dt and Eq. 18 answers with β I/dt times it:
+    /// the discrete loop Q^{n+1} = … − (βI/dt)(Qⁿ − Qⁿ⁻¹) diverges once βI/dt > ½ — at the
+    /// paper's β = 10⁻³ and dt = 5 × 10⁻⁶ s, βI/dt ≈ 700. With τ_q = βI the step is the
+    /// implicit (backward-Euler) treatment of that inertial term, stable for every dt.
+    pub fn relaxed_outflow(q_now: f64, q_feedback: f64, dt: f64, response_time: f64) -> f64 {
+        q_now + dt / (dt + response_time) * (q_feedback - q_now)
+    }
+
+    /// τ_q = β ρ L / (2R): the inertial response time of the column of length `column` (cm)
+    /// and half-width `half_width` (cm) for this gain and density ρ (g/cm³).
+    pub fn inertial_response_time(&self, density: f64, column: f64) -> f64 {
+        self.beta * density * column / (2.0 * self.half_width_dw)
+    }
+
     /// The loop's first-order time constant τ = C/β for a compliance C [cm²/(dyn/cm²)].
     pub fn time_constant(&self, compliance: f64) -> f64 {
         compliance / self.beta
@@ -191,6 +210,39 @@ mod tests {
             unstable > 10.0,
             "above the bound the error grows: {unstable}"
         );
+    }
+
+    /// The compliance plant with the probe's inertial term p_m = p − I (Qⁿ − Qⁿ⁻¹)/dt, the
+    /// controller evaluated once per step as in the run; returns |p − target| at the end.
+    fn run_inertial(beta: f64, response_time: impl Fn(&PressureFeedback) -> f64) -> f64 {
+        let fb = PressureFeedback::new(beta, 0.78).unwrap();
+        let (dt, inertance, target) = (5e-6, 3.4, 5.8e4);
+        let tau = response_time(&fb);
+        let (mut p, mut q, mut q_prev) = (0.0f64, 0.0f64, 0.0f64);
+        for _ in 0..40_000 {
+            let measured = p - inertance * (q - q_prev) / dt;
+            let q_fb = fb.outflow(0.0, target, measured, 0.0);
+            q_prev = q;
+            q = PressureFeedback::relaxed_outflow(q, q_fb, dt, tau);
+            p += dt * (0.0 - q) / C;
+            if !p.is_finite() || p.abs() > 1e12 {
+                return f64::INFINITY;
+            }
+        }
+        (p - target).abs()
+    }
+
+    #[test]
+    fn instantaneous_feedback_diverges_with_inertia_and_relaxation_cures_it() {
+        // β I/dt = 1e-3 × 3.4 / 5e-6 ≈ 680: applied at once, the discrete loop diverges.
+        assert!(run_inertial(1e-3, |_| 0.0).is_infinite());
+        // Relaxed over τ_q = β ρ L/(2R) (here I = ρL/(2R) = 3.4 g/cm⁴), it settles on the target
+        // within 0.2 s = 7 loop time constants C/β.
+        let settled = run_inertial(1e-3, |fb| fb.inertial_response_time(1.05, 3.4 * 2.0 * 0.78 / 1.05));
+        assert!(settled < 1e-2 * 5.8e4, "{settled}");
+        // Below β I/dt = ½ (the root z = −1 of z² + az − a) it is stable even without relaxation.
+        assert!(run_inertial(5e-7, |_| 0.0).is_finite());
+        assert!(run_inertial(1e-6, |_| 0.0).is_infinite());
     }
 
     #[test]

@@ -301,6 +301,12 @@ pub struct FeedbackSpec {
     /// Factor on the pressure waveform.
     #[serde(default = "one")]
     pub pressure_scale: f64,
+    /// Response time τ_q of Ω_dw's flux to the feedback (s): Q_dw relaxes towards Eq. 18's
+    /// value as dQ_dw/dt = (Q_fb − Q_dw)/τ_q (backward Euler). Absent: the inertial time
+    /// β ρ L / (2 R_dw) of the column between Ω_in and Ω_dw (docs/model.md A6); 0: Eq. 18
+    /// applied instantaneously, as written in the paper.
+    #[serde(default)]
+    pub response_time: Option<f64>,
 }
 
 fn d_beta() -> f64 {
@@ -316,6 +322,7 @@ impl Default for FeedbackSpec {
             beta: d_beta(),
             pressure_waveform: d_pressure_waveform(),
             pressure_scale: 1.0,
+            response_time: None,
         }
     }
 }

@@ -181,6 +181,9 @@ fn immersed(scene: &Scene, p: &mut Problems) {
     if let Some(f) = &scene.feedback {
         p.non_negative("feedback.beta", f.beta, "in cm²/(s·dyn/cm²)");
         p.finite("feedback.pressure_scale", f.pressure_scale, "");
+        if let Some(tau) = f.response_time {
+            p.non_negative("feedback.response_time", tau, "in s");
+        }
         if scene.driving.is_none() {
             p.push(
                 "feedback",

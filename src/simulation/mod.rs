@@ -202,6 +202,22 @@ pub fn run(
     if vessel.is_some() {
         write!(series, ",{}", vessel::VESSEL_COLUMNS)?;
     }
+    // Closed free curves (not the vessel walls, which close through the wrap): their enclosed
+    // area, the IB method's volume-conservation diagnostic.
+    let area_curves: Vec<usize> = match (&ib, &vessel) {
+        (Some(ib), None) => (0..ib.structures.len())
+            .filter(|&k| {
+                let c = &ib.structures[k].curve;
+                c.closed && c.wrap_shift == [0.0, 0.0]
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
+    if let Some(ib) = &ib {
+        for &k in &area_curves {
+            write!(series, ",area_{}", ib.structures[k].curve.name)?;
+        }
+    }
     writeln!(series)?;
     let write_fields = model.scene.output.fields;
     let mut pvd = PvdSeries::new(out.join("fields.pvd"));
@@ -257,6 +273,12 @@ pub fn run(
                     t,
                 );
                 write!(series, ",{}", row.csv())?;
+            }
+            if let Some(ib) = &ib {
+                for &k in &area_curves {
+                    let c = &ib.structures[k].curve;
+                    write!(series, ",{:.12e}", c.enclosed_area(&c.x).abs())?;
+                }
             }
             writeln!(series)?;
         }

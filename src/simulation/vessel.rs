@@ -99,6 +99,9 @@ pub struct VesselDriver {
     /// desired-velocity closure.
     dw_speed: Arc<AtomicU64>,
     feedback: Option<PressureFeedback>,
+    /// τ_q of the feedback's flux relaxation (s) and the time step it is applied with.
+    response_time: f64,
+    dt: f64,
     inlet: Option<Waveform>,
     pressure: Option<Waveform>,
     womersley: Option<Womersley>,
@@ -184,12 +187,23 @@ impl VesselDriver {
             .feedback
             .as_ref()
             .and_then(|f| PressureFeedback::new(f.beta, r.dw.half_width).ok());
+        // τ_q: the scene's, or the column's inertial time between Ω_in and Ω_dw
+        // (PressureFeedback::relaxed_outflow says why; docs/model.md A6).
+        let column = (r.probe_in.center()[1] - r.dw.rect.center()[1]).abs();
+        let response_time = match (&feedback, scene.feedback.as_ref()) {
+            (Some(fb), Some(spec)) => spec
+                .response_time
+                .unwrap_or_else(|| fb.inertial_response_time(density, column)),
+            _ => 0.0,
+        };
         let n_free = scene.structures.len();
         let mid = r.mid;
         let driver = VesselDriver {
             regions,
             dw_speed,
             feedback,
+            response_time,
+            dt: model.dt,
             inlet: model.inlet_waveform.clone(),
             pressure: model.pressure_waveform.clone(),
             womersley,
@@ -238,11 +252,11 @@ impl VesselDriver {
         };
         let q_up =
             flux_from_center_velocity(self.inlet_center(t), self.vessel.regions.up.half_width);
-        let q_dw = fb.outflow(q_up, p.value(t), self.transmural(fluid), 0.0);
-        store(
-            &self.dw_speed,
-            center_velocity(q_dw, self.vessel.regions.dw.half_width),
-        );
+        let half_width = self.vessel.regions.dw.half_width;
+        let q_fb = fb.outflow(q_up, p.value(t), self.transmural(fluid), 0.0);
+        let q_now = flux_from_center_velocity(load(&self.dw_speed), half_width);
+        let q_dw = PressureFeedback::relaxed_outflow(q_now, q_fb, self.dt, self.response_time);
+        store(&self.dw_speed, center_velocity(q_dw, half_width));
     }
 
     /// The diagnostics at time t from the fluid and the wall positions.
