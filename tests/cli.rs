@@ -79,7 +79,7 @@ fn missing_scene_file_exits_2() {
 fn set_overrides_show_in_check() {
     let out = ibvessel(&[
         "check",
-        "cases/default.toml",
+        "cases/flows/channel.toml",
         "--set",
         "fluid.viscosity=0.4",
         "--set",
@@ -110,14 +110,14 @@ fn unknown_set_path_exits_2_naming_the_override() {
 
 #[test]
 fn convection_off_is_not_listed() {
-    let out = ibvessel(&["check", "cases/default.toml"]);
+    let out = ibvessel(&["check", "cases/flows/channel.toml"]);
     assert_eq!(
         effect_names(&stdout(&out)),
         ["convection", "viscosity", "outlet", "inlet"]
     );
     let out = ibvessel(&[
         "check",
-        "cases/default.toml",
+        "cases/flows/channel.toml",
         "--set",
         "fluid.convection=off",
     ]);
@@ -130,7 +130,7 @@ fn convection_off_is_not_listed() {
     // The same from a file that says so.
     let dir = tempfile::tempdir().unwrap();
     let text =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/default.toml"))
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/flows/channel.toml"))
             .unwrap()
             .replace("convection = \"centered\"", "convection = \"off\"");
     assert!(text.contains("convection = \"off\""));
@@ -205,9 +205,14 @@ fn run_with_a_bad_scene_creates_no_output() {
 #[test]
 fn run_default_writes_to_out_scene_name() {
     let dir = tempfile::tempdir().unwrap();
-    let out = ibvessel_in(dir.path(), &["run", "--quiet", "--threads", "1"]);
+    // The default is the normal artery (about two minutes): a few steps show where it writes.
+    let short = ["--set", "time.cycles=0.003"];
+    let out = ibvessel_in(
+        dir.path(),
+        &[&["run", "--quiet", "--threads", "1"][..], &short[..]].concat(),
+    );
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let resolved = dir.path().join("out/channel/scene.toml");
+    let resolved = dir.path().join("out/normal_artery/scene.toml");
     assert!(resolved.exists());
     // The resolved scene is itself a valid scene with the override applied.
     let out = ibvessel_in(
@@ -217,6 +222,8 @@ fn run_default_writes_to_out_scene_name() {
             "--quiet",
             "--set",
             "fluid.viscosity=0.5",
+            "--set",
+            "time.cycles=0.003",
             "--out",
             "elsewhere",
         ],

@@ -61,10 +61,10 @@ impl PressureFeedback {
     /// dQ/dt = (Q_fb − Q)/τ_q by backward Euler, so τ_q = 0 applies Eq. 18 at once.
     ///
     /// **Why relax.** The probe pressure includes the column's inertial response
-    /// −I dQ_dw/dt (I = ρL/(2R): the column of length L between Ω_in and Ω_dw). Applied at once,
+    /// −I dQ_dw/dt (I ≈ ρL/(2R): the fluid loop of length L that Ω_dw accelerates). Applied at once,
     /// a step change δQ shows next step as −I δQ/dt and Eq. 18 answers with β I/dt times it:
     /// the discrete loop Q^{n+1} = … − (βI/dt)(Qⁿ − Qⁿ⁻¹) diverges once βI/dt > ½ — at the
-    /// paper's β = 10⁻³ and dt = 5 × 10⁻⁶ s, βI/dt ≈ 700. With τ_q = βI the step is the
+    /// paper's β = 10⁻³ and dt = 5 × 10⁻⁶ s, βI/dt ≈ 2000. With τ_q = βI the step is the
     /// implicit (backward-Euler) treatment of that inertial term, stable for every dt.
     pub fn relaxed_outflow(q_now: f64, q_feedback: f64, dt: f64, response_time: f64) -> f64 {
         q_now + dt / (dt + response_time) * (q_feedback - q_now)

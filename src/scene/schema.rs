@@ -303,7 +303,7 @@ pub struct FeedbackSpec {
     pub pressure_scale: f64,
     /// Response time τ_q of Ω_dw's flux to the feedback (s): Q_dw relaxes towards Eq. 18's
     /// value as dQ_dw/dt = (Q_fb − Q_dw)/τ_q (backward Euler). Absent: the inertial time
-    /// β ρ L / (2 R_dw) of the column between Ω_in and Ω_dw (docs/model.md A6); 0: Eq. 18
+    /// β ρ L / (2 R_dw) of the periodic fluid loop of length L (docs/model.md A6); 0: Eq. 18
     /// applied instantaneously, as written in the paper.
     #[serde(default)]
     pub response_time: Option<f64>,

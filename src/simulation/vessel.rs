@@ -187,9 +187,10 @@ impl VesselDriver {
             .feedback
             .as_ref()
             .and_then(|f| PressureFeedback::new(f.beta, r.dw.half_width).ok());
-        // τ_q: the scene's, or the column's inertial time between Ω_in and Ω_dw
+        // τ_q: the scene's, or the inertial time of the fluid loop that must accelerate when
+        // Ω_dw changes its flux — the whole periodic column, lumen and reservoir
         // (PressureFeedback::relaxed_outflow says why; docs/model.md A6).
-        let column = (r.probe_in.center()[1] - r.dw.rect.center()[1]).abs();
+        let column = grid.height();
         let response_time = match (&feedback, scene.feedback.as_ref()) {
             (Some(fb), Some(spec)) => spec
                 .response_time
