@@ -103,24 +103,25 @@ fn normal_artery_short_run() {
 
     // 2. Mass balance: ∫(Q_up − Q_dw)dt (measured at the regions' centres) against the change of
     //    the lumen area between them computed from the wall positions.
-    let mut int_q = 0.0;
-    let mut worst: f64 = 0.0;
-    let mut swing: f64 = 0.0;
+    //    The walls leak in proportion to the transmural pressure (docs/ib.md §10), so the
+    //    balance holds as ΔA = ∫(Q_up − Q_dw)dt − κ ∫Δp dt. Measured at this resolution:
+    //    κ ≈ 0.066–0.083 cm²/s per mmHg over the first 0.3 s, 0.018 over the third cycle
+    //    (0.038 averaged over three). Bound the defect by κ = 0.1 times ∫Δp dt, plus 0.05 cm²
+    //    for the flux and area quadratures: a leak twice as bad, or fluid appearing, fails.
+    let (mut int_q, mut int_p) = (0.0, 0.0);
     for k in 1..t.len() {
         let dt = t[k] - t[k - 1];
         int_q += 0.5 * dt * ((q_up[k] - q_dw[k]) + (q_up[k - 1] - q_dw[k - 1]));
-        let da = area[k] - area[0];
-        worst = worst.max((da - int_q).abs());
-        swing = swing.max(da.abs()).max(int_q.abs());
+        int_p += 0.5 * dt * (p[k].max(0.0) + p[k - 1].max(0.0));
+        let defect = int_q - (area[k] - area[0]);
+        let bound = 0.1 * int_p + 0.05;
+        assert!(
+            defect.abs() <= bound,
+            "mass balance at t = {}: ∫(Q_up − Q_dw)dt − ΔA = {defect} cm², bound {bound} cm²",
+            t[k]
+        );
+        assert!(defect > -0.05, "fluid appeared: ∫(Q_up − Q_dw)dt − ΔA = {defect} cm²");
     }
-    // Bound: NOT the "equal within discretisation error". At h = 1/8 cm the IB walls
-    // leak ≈ 0.06 cm²/s per mmHg of transmural pressure (docs/validation.md); this run measured
-    // 0.51 cm² after 0.3 s. The bound 0.6 cm² guards against the leak getting worse; tighten it
-    // when the leak is fixed.
-    assert!(
-        worst < 0.6,
-        "mass balance: |ΔA − ∫(Q_up − Q_dw)dt| reached {worst} cm² (largest |ΔA| or |∫Q| {swing})"
-    );
 
     // 3. The diameter responds to the pressure: positively correlated with p_transmural, and
     //    larger in systole (t ∈ [0.1, 0.25], target ≥ 45 mmHg) than at the start of the beat
