@@ -34,13 +34,7 @@ pub struct CycleSummary {
 /// Summarises the samples of the last complete cycle `[k T, (k+1) T]` before `t_end`;
 /// `None` when the run is shorter than one cycle.
 pub fn last_cycle(samples: &[VesselSample], period: f64) -> Option<CycleSummary> {
-    let t_end = samples.last()?.t;
-    let cycles = ((t_end + 1e-9 * period) / period).floor();
-    if cycles < 1.0 {
-        return None;
-    }
-    let start = (cycles - 1.0) * period;
-    let end = start + period;
+    let (start, end) = last_cycle_window(samples.last()?.t, period)?;
     let s: Vec<&VesselSample> = samples
         .iter()
         .filter(|x| x.t >= start - 1e-12 && x.t <= end + 1e-12)
@@ -87,6 +81,21 @@ pub fn last_cycle(samples: &[VesselSample], period: f64) -> Option<CycleSummary>
         p_transmural_max: p_max,
         p_transmural_min: p_min,
     })
+}
+
+/// The last complete cycle `[k T, (k+1) T]` that ends at or before `t_end` (a sample at
+/// `t_end` a hair short of a cycle boundary counts as reaching it); `None` when `t_end < T`.
+/// Shared with `ibvessel compare` so both measure the same window.
+pub fn last_cycle_window(t_end: f64, period: f64) -> Option<(f64, f64)> {
+    if period.is_nan() || period <= 0.0 {
+        return None;
+    }
+    let cycles = ((t_end + 1e-9 * period) / period).floor();
+    if cycles < 1.0 {
+        return None;
+    }
+    let start = (cycles - 1.0) * period;
+    Some((start, start + period))
 }
 
 /// Signed area of the closed polygon through `(x, y)` points (shoelace, closing edge

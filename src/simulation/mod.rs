@@ -309,6 +309,7 @@ pub fn run(
     }
     series.flush()?;
     let wall = started.elapsed().as_secs_f64();
+    let binding = model.binding_dt_limit();
     let mut summary = serde_json::json!({
         "scene": model.name,
         "steps": model.steps,
@@ -320,6 +321,11 @@ pub fn run(
         "max_divergence": max_div_seen,
         "final_rel_l2_error": last_error,
         "effects": model.effects.iter().map(|e| e.name()).collect::<Vec<_>>(),
+        // Added for `ibvessel compare`: the cycle length its statistics use, and the largest
+        // stable dt (the binding limit `ibvessel check` prints; null when nothing limits dt).
+        "period": model.scene.time.period,
+        "dt_limit": binding.as_ref().map(|l| l.dt),
+        "dt_limit_reason": binding.as_ref().map(|l| l.reason.clone()),
     });
     if let Some(v) = &vessel {
         let period = model.scene.time.period;
