@@ -6,6 +6,7 @@
 pub mod analysis;
 pub mod boundary;
 pub mod cli;
+pub mod compare;
 pub mod diagnostics;
 pub mod error;
 pub mod fluid;

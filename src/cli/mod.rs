@@ -4,7 +4,9 @@
 //! Exit codes: 0 success, 1 a run or verification that failed, 2 bad input or usage (clap's
 //! own usage errors also exit with 2).
 
+mod batch;
 mod check;
+mod compare;
 mod progress;
 mod run;
 mod sweep;
@@ -15,6 +17,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 
 pub use check::{check, describe_model};
+pub use compare::compare;
 pub use progress::Bar;
 pub use run::run;
 pub use sweep::sweep;
@@ -46,6 +49,10 @@ pub enum Command {
     /// the run summaries in sweep.csv; or write a Slurm job array (--emit-slurm) and gather its
     /// runs (--collect)
     Sweep(SweepArgs),
+    /// Run scenes or read finished output folders and compare them: comparison.md,
+    /// comparison.csv (one row per treatment) and overlay plots of diameter, transmural
+    /// pressure and outlet flow (PNG)
+    Compare(CompareArgs),
     /// Parse and validate a scene; print the grid, time stepping, the effects that will be
     /// computed and the time-step limit of each
     Check(CheckArgs),
@@ -111,6 +118,26 @@ pub struct SweepArgs {
     #[arg(long, value_name = "DIR", conflicts_with_all = ["scene", "vary", "set", "jobs", "out", "emit_slurm"])]
     pub collect: Option<PathBuf>,
     /// Only warnings, errors and unsuccessful variants on stderr
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Scene files (.toml: run into DIR/<scene name>/) or finished run folders (holding
+    /// series.csv and summary.json: read). The first is the reference of the RMS difference
+    #[arg(required = true, value_name = "SCENE_OR_DIR")]
+    pub inputs: Vec<PathBuf>,
+    /// Output folder: comparison.md, comparison.csv, the PNG plots and the scenes' runs
+    #[arg(long, value_name = "DIR", default_value = "out/compare")]
+    pub out: PathBuf,
+    /// Override a value in every scene given, e.g. --set time.cycles=2 (repeatable)
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Scenes run at the same time, each on one solver thread [default: one per core]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub jobs: Option<u16>,
+    /// Only warnings, errors and unsuccessful runs on stderr
     #[arg(long, short)]
     pub quiet: bool,
 }
@@ -242,6 +269,7 @@ pub fn dispatch(cli: Cli) -> Result<u8, CliError> {
     match cli.command {
         Command::Run(args) => run(&args),
         Command::Sweep(args) => sweep(&args),
+        Command::Compare(args) => compare(&args),
         Command::Check(args) => {
             let mut out = std::io::stdout().lock();
             check(&args, &mut out)?;

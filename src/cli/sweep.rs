@@ -7,17 +7,17 @@
 
 use std::collections::{BTreeSet, HashMap, HashSet};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use super::batch::{job_count, run_all, RunResult, Status};
 use super::{CliError, SweepArgs, EXIT_FAILED};
 use crate::model::Model;
+use crate::output::csv::push_record;
 use crate::scene::document::KeyPath;
 use crate::scene::{default_scene, load_scene, parse_scene, LoadedScene, Scene};
-use crate::simulation::{self, NoProgress, RunError, RunOptions};
+#[cfg(test)]
+use crate::simulation::RunError;
 
 /// The summary figures put first in `sweep.csv` when present (issue 5); every other numeric
 /// top-level key of `summary.json` follows in alphabetical order.
@@ -336,30 +336,6 @@ fn resolve(args: &SweepArgs, variants: &[Variant], emit: bool) -> Result<Vec<Mod
     Ok(models)
 }
 
-/// How a variant ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Status {
-    Ok,
-    Unstable,
-    Failed,
-    /// `--collect` only: no result (not run yet, still running, or killed by the scheduler).
-    Missing,
-}
-
-impl Status {
-    fn as_str(self) -> &'static str {
-        match self {
-            Status::Ok => "ok",
-            Status::Unstable => "unstable",
-            Status::Failed => "failed",
-            Status::Missing => "missing",
-        }
-    }
-}
-
-/// How a variant ended, with its summary when it ran to the end.
-type Outcome = (Status, Option<serde_json::Value>);
-
 /// One row of `sweep.csv`.
 struct Row {
     values: Vec<String>,
@@ -382,8 +358,7 @@ fn run_sweep(
         .clone()
         .unwrap_or_else(|| Path::new("out").join(format!("{}-sweep", base.name)));
     let n = variants.len();
-    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let jobs = args.jobs.map_or(available, usize::from).clamp(1, n.max(1));
+    let jobs = job_count(args.jobs, n);
     if !args.quiet {
         eprintln!(
             "ibvessel sweep: {} ({}): {n} variant{} over {}, {jobs} at a time → {}",
@@ -401,58 +376,34 @@ fn run_sweep(
         ))
     })?;
 
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let outcomes: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; n]);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs {
-            scope.spawn(|| {
-                // One solver thread per variant: the parallelism is across variants.
-                let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= n {
-                        break;
-                    }
-                    let started = Instant::now();
-                    let dir = out.join(&variants[i].name);
-                    let result = match &pool {
-                        Ok(pool) => run_variant(&models[i], &dir, pool),
-                        Err(e) => Err((Status::Failed, format!("cannot start a thread: {e}"))),
-                    };
-                    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-                    let label = variants[i].overrides.join(",");
-                    let outcome = match result {
-                        Ok(summary) => {
-                            if !args.quiet {
-                                eprintln!(
-                                    "ibvessel sweep: [{k}/{n}] {label}: ok in {:.1} s",
-                                    started.elapsed().as_secs_f64()
-                                );
-                            }
-                            (Status::Ok, Some(summary))
-                        }
-                        Err((status, message)) => {
-                            eprintln!(
-                                "ibvessel sweep: [{k}/{n}] {label}: {}: {message}",
-                                status.as_str()
-                            );
-                            (status, None)
-                        }
-                    };
-                    if let Ok(mut o) = outcomes.lock() {
-                        o[i] = Some(outcome);
-                    }
+    let runs: Vec<(&Model, PathBuf)> = models
+        .iter()
+        .zip(variants)
+        .map(|(m, v)| (m, out.join(&v.name)))
+        .collect();
+    let report = |i: usize, k: usize, result: &RunResult, seconds: f64| {
+        let label = variants[i].overrides.join(",");
+        match result {
+            Ok(_) => {
+                if !args.quiet {
+                    eprintln!("ibvessel sweep: [{k}/{n}] {label}: ok in {seconds:.1} s");
                 }
-            });
+            }
+            Err((status, message)) => eprintln!(
+                "ibvessel sweep: [{k}/{n}] {label}: {}: {message}",
+                status.as_str()
+            ),
         }
-    });
-    let outcomes = outcomes.into_inner().unwrap_or_else(|e| e.into_inner());
+    };
+    let results = run_all(&runs, jobs, &report);
     let rows: Vec<Row> = variants
         .iter()
-        .zip(outcomes)
-        .map(|(v, o)| {
-            let (status, summary) = o.unwrap_or((Status::Failed, None));
+        .zip(results)
+        .map(|(v, r)| {
+            let (status, summary) = match r {
+                Ok(summary) => (Status::Ok, Some(summary)),
+                Err((status, _)) => (status, None),
+            };
             Row {
                 values: v.values.clone(),
                 status,
@@ -462,39 +413,6 @@ fn run_sweep(
         })
         .collect();
     finish(&out.join("sweep.csv"), keys, &rows, args.quiet)
-}
-
-/// Runs one variant into `dir` on `pool`: `Ok(summary)`, or the status and reason.
-fn run_variant(
-    model: &Model,
-    dir: &Path,
-    pool: &rayon::ThreadPool,
-) -> Result<serde_json::Value, (Status, String)> {
-    let failed = |m: String| (Status::Failed, m);
-    std::fs::create_dir_all(dir)
-        .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
-    // The same resolved scene `ibvessel run` writes.
-    let text = toml::to_string(&model.scene)
-        .map_err(|e| failed(format!("the resolved scene could not be written: {e}")))?;
-    std::fs::write(dir.join("scene.toml"), text).map_err(|e| {
-        failed(format!(
-            "cannot write {}: {e}",
-            dir.join("scene.toml").display()
-        ))
-    })?;
-    let opts = RunOptions {
-        out_dir: dir.to_path_buf(),
-        quiet: true,
-    };
-    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        pool.install(|| simulation::run(model, &opts, &mut NoProgress))
-    }));
-    match run {
-        Ok(Ok(report)) => Ok(report.summary),
-        Ok(Err(e @ RunError::Unstable(_))) => Err((Status::Unstable, e.to_string())),
-        Ok(Err(e)) => Err(failed(e.to_string())),
-        Err(_) => Err(failed("the run panicked (a bug; please report it)".into())),
-    }
 }
 
 /// Writes `sweep.csv` and maps the statuses to the exit code: 1 when a variant failed (or,
@@ -595,21 +513,6 @@ fn table(keys: &[String], rows: &[Row]) -> String {
         push_record(&mut out, cells);
     }
     out
-}
-
-/// One CSV line; fields with a comma, quote or line break are quoted (RFC 4180).
-fn push_record(out: &mut String, fields: impl Iterator<Item = String>) {
-    let fields: Vec<String> = fields
-        .map(|f| {
-            if f.contains([',', '"', '\n', '\r']) {
-                format!("\"{}\"", f.replace('"', "\"\""))
-            } else {
-                f
-            }
-        })
-        .collect();
-    out.push_str(&fields.join(","));
-    out.push('\n');
 }
 
 /// `DIR/sweep.json`: what `--collect` needs to rebuild the table.

@@ -1,6 +1,7 @@
 //! Writers: VTK XML files for ParaView, the `.pvd` collection that makes them a time series,
 //! and atomic file writes so that a failed run never leaves a half-written file behind.
 
+pub mod csv;
 pub mod curves;
 pub mod fields;
 pub mod pvd;

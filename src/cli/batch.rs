@@ -1,0 +1,115 @@
+//! Running several models at once, each on a solver thread of its own: the engine of `sweep`
+//! and `compare`. A run's result is its summary, or why it did not finish.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use crate::model::Model;
+use crate::simulation::{self, NoProgress, RunError, RunOptions};
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Status {
+    Ok,
+    Unstable,
+    Failed,
+    /// `sweep --collect` only: no result (not run yet, still running, or killed by the
+    /// scheduler).
+    Missing,
+}
+
+impl Status {
+    pub(super) fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Unstable => "unstable",
+            Status::Failed => "failed",
+            Status::Missing => "missing",
+        }
+    }
+}
+
+/// The summary of a run that finished, or how it ended and why.
+pub(super) type RunResult = Result<serde_json::Value, (Status, String)>;
+
+/// How many runs go at once: `--jobs`, else one per core; at least one, at most one per run.
+pub(super) fn job_count(jobs: Option<u16>, runs: usize) -> usize {
+    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
+    jobs.map_or(available, usize::from).clamp(1, runs.max(1))
+}
+
+/// Runs `runs[i].0` into the folder `runs[i].1`, `jobs` at a time. `done(i, k, result,
+/// seconds)` is called as run i finishes, the k-th to do so (for progress lines).
+pub(super) fn run_all(
+    runs: &[(&Model, PathBuf)],
+    jobs: usize,
+    done: &(dyn Fn(usize, usize, &RunResult, f64) + Sync),
+) -> Vec<RunResult> {
+    let n = runs.len();
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<RunResult>>> = Mutex::new(vec![None; n]);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.max(1) {
+            scope.spawn(|| {
+                // One solver thread per run: the parallelism is across runs.
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    if i >= n {
+                        break;
+                    }
+                    let started = Instant::now();
+                    let (model, dir) = &runs[i];
+                    let result = match &pool {
+                        Ok(pool) => run_model(model, dir, pool),
+                        Err(e) => Err((Status::Failed, format!("cannot start a thread: {e}"))),
+                    };
+                    let k = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                    done(i, k, &result, started.elapsed().as_secs_f64());
+                    if let Ok(mut r) = results.lock() {
+                        r[i] = Some(result);
+                    }
+                }
+            });
+        }
+    });
+    results
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err((Status::Failed, "the run did not report".into()))))
+        .collect()
+}
+
+/// Runs one model into `dir` on `pool`, as `ibvessel run` would: `Ok(summary)`, or the status
+/// and reason.
+pub(super) fn run_model(model: &Model, dir: &Path, pool: &rayon::ThreadPool) -> RunResult {
+    let failed = |m: String| (Status::Failed, m);
+    std::fs::create_dir_all(dir)
+        .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
+    // The same resolved scene `ibvessel run` writes.
+    let text = toml::to_string(&model.scene)
+        .map_err(|e| failed(format!("the resolved scene could not be written: {e}")))?;
+    std::fs::write(dir.join("scene.toml"), text).map_err(|e| {
+        failed(format!(
+            "cannot write {}: {e}",
+            dir.join("scene.toml").display()
+        ))
+    })?;
+    let opts = RunOptions {
+        out_dir: dir.to_path_buf(),
+        quiet: true,
+    };
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        pool.install(|| simulation::run(model, &opts, &mut NoProgress))
+    }));
+    match run {
+        Ok(Ok(report)) => Ok(report.summary),
+        Ok(Err(e @ RunError::Unstable(_))) => Err((Status::Unstable, e.to_string())),
+        Ok(Err(e)) => Err(failed(e.to_string())),
+        Err(_) => Err(failed("the run panicked (a bug; please report it)".into())),
+    }
+}
