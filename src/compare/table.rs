@@ -70,7 +70,14 @@ impl RunFolder {
             )));
         }
         let t = series.required("t")?;
-        if let Some(k) = (1..t.len()).find(|&k| !(t[k] >= t[k - 1])) {
+        if let Some(k) = t.iter().position(|x| x.is_nan()) {
+            return Err(CompareError::new(format!(
+                "{}:{}: column t is empty",
+                series_path.display(),
+                k + 2
+            )));
+        }
+        if let Some(k) = (1..t.len()).find(|&k| t[k] < t[k - 1]) {
             // Header is line 1, so row k is on line k + 2.
             return Err(CompareError::new(format!(
                 "{}:{}: t = {} does not follow t = {} (times must increase)",
