@@ -129,10 +129,11 @@ fn convection_off_is_not_listed() {
 
     // The same from a file that says so.
     let dir = tempfile::tempdir().unwrap();
-    let text =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/flows/channel.toml"))
-            .unwrap()
-            .replace("convection = \"centered\"", "convection = \"off\"");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/flows/channel.toml"),
+    )
+    .unwrap()
+    .replace("convection = \"centered\"", "convection = \"off\"");
     assert!(text.contains("convection = \"off\""));
     let scene = dir.path().join("stokes.toml");
     std::fs::write(&scene, text).unwrap();

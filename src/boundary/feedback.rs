@@ -238,7 +238,9 @@ mod tests {
         assert!(run_inertial(1e-3, |_| 0.0).is_infinite());
         // Relaxed over τ_q = β ρ L/(2R) (here I = ρL/(2R) = 3.4 g/cm⁴), it settles on the target
         // within 0.2 s = 7 loop time constants C/β.
-        let settled = run_inertial(1e-3, |fb| fb.inertial_response_time(1.05, 3.4 * 2.0 * 0.78 / 1.05));
+        let settled = run_inertial(1e-3, |fb| {
+            fb.inertial_response_time(1.05, 3.4 * 2.0 * 0.78 / 1.05)
+        });
         assert!(settled < 1e-2 * 5.8e4, "{settled}");
         // Below β I/dt = ½ (the root z = −1 of z² + az − a) it is stable even without relaxation.
         assert!(run_inertial(5e-7, |_| 0.0).is_finite());
