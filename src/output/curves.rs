@@ -21,6 +21,16 @@ pub struct CurveData<'a> {
 /// Writes all curves into one `.vtp`: each curve one polyline cell, with a `curve` cell array
 /// naming it by index and point arrays `displacement` (X − Z, cm) and `force` (dyn/cm²).
 pub fn write_curves(path: &Path, curves: &[CurveData]) -> std::io::Result<()> {
+    write_curves_with(path, curves, &[])
+}
+
+/// [`write_curves`] with extra point scalars: each `(name, values)` holds one value per point
+/// of all curves in order (e.g. the wall shear stress, 0 where it is not computed).
+pub fn write_curves_with(
+    path: &Path,
+    curves: &[CurveData],
+    point_scalars: &[(&str, &[f64])],
+) -> std::io::Result<()> {
     let mut points = Vec::new();
     let mut displacement = Vec::new();
     let mut force = Vec::new();
@@ -42,6 +52,15 @@ pub fn write_curves(path: &Path, curves: &[CurveData]) -> std::io::Result<()> {
         curve_id.push(k as f64);
         offset += n;
     }
+    let total = offset as usize;
+    for (name, values) in point_scalars {
+        if values.len() != total {
+            return Err(std::io::Error::other(format!(
+                "point array {name} has {} values for {total} points",
+                values.len()
+            )));
+        }
+    }
     let num_cells = lines.len() as u32;
     let piece = PolyDataPiece {
         points: points.into(),
@@ -56,10 +75,17 @@ pub fn write_curves(path: &Path, curves: &[CurveData]) -> std::io::Result<()> {
         polys: None,
         strips: None,
         data: Attributes {
-            point: vec![
+            point: [
                 Attribute::vectors("displacement").with_data(displacement),
                 Attribute::vectors("force").with_data(force),
-            ],
+            ]
+            .into_iter()
+            .chain(
+                point_scalars
+                    .iter()
+                    .map(|(name, v)| Attribute::scalars(*name, 1).with_data(v.to_vec())),
+            )
+            .collect(),
             cell: vec![Attribute::scalars("curve", 1).with_data(curve_id)],
         },
     };
