@@ -20,6 +20,7 @@ use crate::scene::{
 };
 
 pub mod vessel;
+pub mod wall_shear;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -192,6 +193,10 @@ pub fn run(
     }
     let mut ib = build_ib(model, &fluid)?;
     let mut vessel = vessel::VesselDriver::new(model);
+    let mut wss = match (&vessel, &ib) {
+        (Some(v), Some(ib)) => wall_shear::WallShearRun::new(model, ib, v.wall_index),
+        _ => None,
+    };
     let dt = model.dt;
     let out = &opts.out_dir;
     let mut series = std::io::BufWriter::new(std::fs::File::create(out.join("series.csv"))?);
@@ -223,7 +228,11 @@ pub fn run(
         if write_fields && t >= next_output - 1e-12 * dt.max(1e-300) {
             write_snapshot(&mut fluid, &grid, out, &mut pvd, t)?;
             if let Some(ib) = &ib {
-                write_walls(ib, out, &mut walls_pvd, t)?;
+                let extra = wss.as_mut().map(|w| {
+                    w.evaluate(step, &mut fluid, ib);
+                    w.snapshot_arrays(ib)
+                });
+                write_walls(ib, out, &mut walls_pvd, t, extra.as_deref())?;
             }
             next_output += every;
         }
@@ -257,6 +266,10 @@ pub fn run(
                     t,
                 );
                 write!(series, ",{}", row.csv())?;
+            }
+            if let (Some(w), Some(ib)) = (wss.as_mut(), ib.as_ref()) {
+                w.evaluate(step, &mut fluid, ib);
+                w.accumulate(t);
             }
             writeln!(series)?;
         }
@@ -304,7 +317,17 @@ pub fn run(
     if write_fields && every <= 0.0 {
         write_snapshot(&mut fluid, &grid, out, &mut pvd, model.steps as f64 * dt)?;
         if let Some(ib) = &ib {
-            write_walls(ib, out, &mut walls_pvd, model.steps as f64 * dt)?;
+            let extra = wss.as_mut().map(|w| {
+                w.evaluate(model.steps, &mut fluid, ib);
+                w.snapshot_arrays(ib)
+            });
+            write_walls(
+                ib,
+                out,
+                &mut walls_pvd,
+                model.steps as f64 * dt,
+                extra.as_deref(),
+            )?;
         }
     }
     series.flush()?;
@@ -353,6 +376,10 @@ pub fn run(
             }
         }
     }
+    if let (Some(w), Some(ib)) = (&wss, &ib) {
+        let obj = summary.as_object_mut().expect("summary is an object");
+        obj.insert("wall_shear_stress".into(), w.finish(ib, out)?);
+    }
     crate::output::write_atomic(
         &out.join("summary.json"),
         serde_json::to_string_pretty(&summary)
@@ -397,12 +424,14 @@ fn build_ib(model: &Model, fluid: &FluidSolver) -> Result<Option<IbSystem>, RunE
     .map_err(|e| RunError::Failed(e.to_string()))
 }
 
-/// Writes the immersed curves (points, lines, force density) as one `.vtp` per snapshot.
+/// Writes the immersed curves (points, lines, force density, and any `extra` point scalars
+/// spanning all curves, e.g. the wall shear stress) as one `.vtp` per snapshot.
 fn write_walls(
     ib: &IbSystem,
     out: &std::path::Path,
     pvd: &mut PvdSeries,
     t: f64,
+    extra: Option<&[(&'static str, Vec<f64>)]>,
 ) -> Result<(), RunError> {
     let name = format!("walls_{:06}.vtp", pvd.len());
     let curves: Vec<crate::output::curves::CurveData> = ib
@@ -416,7 +445,12 @@ fn write_walls(
             closed: s.curve.closed && s.curve.wrap_shift == [0.0, 0.0],
         })
         .collect();
-    crate::output::curves::write_curves(&out.join(&name), &curves)?;
+    let scalars: Vec<(&str, &[f64])> = extra
+        .unwrap_or_default()
+        .iter()
+        .map(|(n, v)| (*n, v.as_slice()))
+        .collect();
+    crate::output::curves::write_curves_with(&out.join(&name), &curves, &scalars)?;
     pvd.push(t, &name)?;
     Ok(())
 }
