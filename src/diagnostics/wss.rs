@@ -73,7 +73,11 @@ impl WssSettings {
             mu,
             distances: [3.0, 4.0, 5.0],
             anchor_wall_velocity: false,
-            route: WssRoute::Force,
+            // Not the force route, although it is as accurate in the channel tests: in the
+            // vessel the per-point Lagrangian force carries point-to-point tangential
+            // oscillations of ~1e5 dyn/cm² (modes at ds = h/2 that spreading filters out), so
+            // its pointwise τ is noise (docs/model.md §12).
+            route: WssRoute::Gradient,
         }
     }
 }
@@ -183,6 +187,9 @@ impl WallShear {
     /// Evaluates both routes at the curve's current positions. `vel` must have its ghosts
     /// filled (the bilinear samples near a periodic edge read them); `force` is the curve's
     /// last Lagrangian force density (dyn/cm²).
+    // The fluid state, the transfer geometry and the curve are separate owners in a run (the
+    // fluid solver and the IB system), so they come in separately.
+    #[allow(clippy::too_many_arguments)]
     pub fn evaluate(
         &mut self,
         settings: &WssSettings,
