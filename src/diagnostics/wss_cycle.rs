@@ -184,9 +184,10 @@ mod tests {
         assert!((c.mean()[0] - 5.0).abs() < 1e-9);
         assert!((c.min[0] - 3.0).abs() < 1e-3 && (c.max[0] - 7.0).abs() < 1e-3);
         assert_eq!(c.samples, 201);
-        // Pure oscillation: TAWSS = 2A/π, mean 0, OSI = ½.
+        // Pure oscillation: TAWSS = 2A/π, mean 0, OSI = ½. The linear interpolant of 200
+        // samples per period loses ≈ (ωΔt)²/12 = 8e-5 of ∫|τ| (1.6e-4 here).
         let c = feed(w, 400, 2.0, |t| 3.0 * (TAU * t).cos());
-        assert!((c.tawss()[0] - 6.0 / PI).abs() < 1e-4, "{}", c.tawss()[0]);
+        assert!((c.tawss()[0] - 6.0 / PI).abs() < 3e-4, "{}", c.tawss()[0]);
         assert!(c.mean()[0].abs() < 1e-9);
         assert!((c.osi()[0] - 0.5).abs() < 1e-9);
         // τ = 1 + 2 sin ωt reverses for a third of the period: against a fine quadrature.
