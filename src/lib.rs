@@ -14,6 +14,7 @@ pub mod grid;
 pub mod ib;
 pub mod model;
 pub mod multigrid;
+pub mod open_boundary;
 pub mod output;
 pub mod poisson_fft;
 pub mod scene;

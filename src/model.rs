@@ -83,6 +83,15 @@ pub struct OutletEffect {
     pub pressure: f64,
 }
 
+/// A part of the open vessel's boundary (listed by `check`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OpenEffect {
+    /// `open inlet`, `open outlet`, `open exterior`.
+    pub part: &'static str,
+    pub detail: String,
+    pub limit: Option<DtLimit>,
+}
+
 /// One physical effect that the time loop computes.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Effect {
@@ -115,6 +124,8 @@ pub enum Effect {
         beta: f64,
         target: String,
     },
+    /// The open vessel's inlet, an outlet, or the open exterior.
+    Open(OpenEffect),
 }
 
 impl Effect {
@@ -129,6 +140,7 @@ impl Effect {
             Effect::Structure(_) => "wall force",
             Effect::Driving { .. } => "driving regions",
             Effect::Feedback { .. } => "pressure feedback",
+            Effect::Open(o) => o.part,
         }
     }
 
@@ -205,6 +217,7 @@ impl Effect {
             Effect::Feedback { beta, target } => {
                 format!("Q_dw = Q_up − β(p̃ − (p_in − p_ex)), β = {beta:.3e} cm²/(s·dyn/cm²), p̃ from {target}")
             }
+            Effect::Open(o) => o.detail.clone(),
         }
     }
 
@@ -230,6 +243,7 @@ impl Effect {
                 reason: format!("explicit viscosity (AB2) h²ρ/(10μ), h = {h} cm"),
             }),
             Effect::Structure(e) => e.limit.clone(),
+            Effect::Open(o) => o.limit.clone(),
             Effect::Outlet(o)
                 if o.condition == OutletCondition::Traction
                     && model.scene.fluid.viscosity > 0.0 =>
@@ -292,6 +306,8 @@ pub struct Model {
     pub inlet_waveform: Option<crate::boundary::waveform::Waveform>,
     /// Target transmural pressure (dyn/cm²), scaled as the scene asks.
     pub pressure_waveform: Option<crate::boundary::waveform::Waveform>,
+    /// The open vessel's inlet, outlets and exterior (`[vessel] layout = "open"`).
+    pub open: Option<crate::open_boundary::OpenBoundary>,
 }
 
 impl Model {
@@ -315,7 +331,11 @@ impl Model {
         }
         let b = &scene.boundary;
         let periodic_x = matches!(b.west, SideSpec::Periodic);
-        let periodic_y = matches!(b.south, SideSpec::Periodic);
+        let is_open = scene
+            .vessel
+            .as_ref()
+            .is_some_and(|v| v.layout == crate::vessel::VesselLayout::Open);
+        let periodic_y = matches!(b.south, SideSpec::Periodic) && !is_open;
         let d = &scene.domain;
         let grid = Grid::new(d.x, d.y, d.cells, [periodic_x, periodic_y]);
 
@@ -352,6 +372,23 @@ impl Model {
             let (sbc, mut side_effects) = resolve_side(&grid, side, spec);
             *bc.side_mut(side) = sbc;
             effects.append(&mut side_effects);
+        }
+
+        let open = crate::open_boundary::resolve(scene, &grid, &loaded.origin).map_err(
+            |(key, message)| SceneError {
+                diagnostics: vec![crate::error::Diagnostic {
+                    source: loaded.origin.clone(),
+                    position: None,
+                    message: format!("{key}: {message}"),
+                    hint: None,
+                }],
+            },
+        )?;
+        if let Some(o) = &open {
+            let (north, south) = o.sides(grid.nx);
+            bc.north = north;
+            bc.south = south;
+            effects.extend(open_effects(o, &grid, &scene.fluid));
         }
 
         let dt = scene.time.dt;
@@ -408,8 +445,12 @@ impl Model {
                     .map_err(|e| waveform_error("feedback.pressure_waveform", e))?
                     .scaled(f.pressure_scale * crate::units::DYN_PER_CM2_PER_MMHG),
             ),
-            None => None,
+            // The open vessel's target is its first outlet's (diagnostic `p_target`).
+            None => open
+                .as_ref()
+                .and_then(|o| o.outlets.iter().find_map(|x| x.target.clone())),
         };
+        let inlet_waveform = inlet_waveform.or_else(|| open.as_ref().map(|o| o.inlet_waveform.clone()));
         let mut model = Model {
             name: loaded.name.clone(),
             origin: loaded.origin.clone(),
@@ -423,6 +464,7 @@ impl Model {
             structures,
             inlet_waveform,
             pressure_waveform,
+            open,
         };
         let mut bc = model.bc.clone();
         model.update_boundary_values(0.0, &mut bc);
@@ -557,6 +599,54 @@ impl Model {
             }
         }
     }
+}
+
+/// The open boundary's parts as effects, with the limits of traction faces and resistive
+/// outlets.
+fn open_effects(
+    o: &crate::open_boundary::OpenBoundary,
+    grid: &Grid,
+    fluid: &crate::scene::FluidSpec,
+) -> Vec<Effect> {
+    let h = grid.hx;
+    // Traction faces take the viscous normal stress explicitly (as Effect::Outlet).
+    let traction_limit = (fluid.viscosity > 0.0).then(|| DtLimit {
+        dt: h * h * fluid.density / (4.0 * fluid.viscosity),
+        reason: format!("traction faces, explicit viscous stress: h²ρ/(4μ), h = {h} cm"),
+    });
+    let at = |r: &Range<usize>| format!("faces {}..{} (x ∈ [{:.4}, {:.4}] cm)", r.start, r.end, grid.x0 + r.start as f64 * h, grid.x0 + r.end as f64 * h);
+    let mut out = vec![Effect::Open(OpenEffect {
+        part: "open inlet",
+        detail: format!(
+            "north side {}, {:?} profile from {} × {}",
+            at(&o.faces.inlet),
+            o.inlet.profile,
+            o.inlet.waveform,
+            o.inlet.velocity_scale
+        )
+        .to_lowercase(),
+        limit: None,
+    })];
+    for x in &o.outlets {
+        out.push(Effect::Open(OpenEffect {
+            part: "open outlet",
+            detail: format!("{} ({}): south side {}, {}", x.name, x.kind.name(), at(&x.faces), x.detail),
+            limit: x.limit.clone(),
+        }));
+    }
+    let ext: Vec<String> = o
+        .faces
+        .exterior_north
+        .iter()
+        .map(|r| format!("north {}", at(r)))
+        .chain(o.faces.exterior_south.iter().map(|r| format!("south {}", at(r))))
+        .collect();
+    out.push(Effect::Open(OpenEffect {
+        part: "open exterior",
+        detail: format!("traction-free, p = 0: {}", ext.join(", ")),
+        limit: traction_limit,
+    }));
+    out
 }
 
 /// The penalty stiffness K: the scene's, or `0.01 g/cm² / dt²` (docs/model.md A5).

@@ -127,7 +127,7 @@ pub fn segment_coefficients(kind: SegmentKind, wall: &WallSpec) -> SegmentCoeffi
             rest_ratio: 1.0,
             mass: wall.mass,
         },
-        SegmentKind::Bridge => SegmentCoefficients {
+        SegmentKind::Bridge | SegmentKind::Anchor => SegmentCoefficients {
             target: wall.bridge_stiffness,
             bending: wall.bending,
             ..Default::default()

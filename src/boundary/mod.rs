@@ -6,13 +6,15 @@
 //! are cm²/s (per unit depth), resistances dyn·s/cm⁴, compliances cm²/(dyn/cm²).
 
 pub mod feedback;
+pub mod outlet;
 pub mod waveform;
 pub mod windkessel;
 pub mod womersley_inlet;
 
 pub use feedback::PressureFeedback;
+pub use outlet::{backflow_pressure, OutletModel};
 pub use waveform::{Waveform, WaveformError};
-pub use windkessel::{RcrFit, ResistanceOutlet, Windkessel};
+pub use windkessel::{fit_to_waveform, RcrFit, ResistanceOutlet, Windkessel};
 pub use womersley_inlet::WomersleyInlet;
 
 /// 1 mmHg in dyn/cm².

@@ -2,11 +2,15 @@
 
 pub mod document;
 pub mod load;
+pub mod open;
 pub mod overrides;
 pub mod schema;
 pub mod validate;
 
 pub use load::{load_scene, parse_scene, LoadedScene};
+pub use open::{
+    ExteriorKind, ExteriorSpec, OpenInletProfile, OpenInletSpec, OutletKind, OutletModelSpec,
+};
 pub use schema::*;
 
 /// The scene `ibvessel run` uses when given none (`cases/default.toml`, built in so the binary

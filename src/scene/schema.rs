@@ -68,6 +68,15 @@ pub struct Scene {
     /// Pressure feedback of the downstream driving region (Eq. 18).
     #[serde(default)]
     pub feedback: Option<FeedbackSpec>,
+    /// Open vessel: the velocity inlet across the lumen (upstream side).
+    #[serde(default)]
+    pub inlet: Option<super::open::OpenInletSpec>,
+    /// Open vessel: the outlet models on the downstream side.
+    #[serde(default)]
+    pub outlets: Vec<super::open::OutletModelSpec>,
+    /// Open vessel: the upstream and downstream sides outside the lumen.
+    #[serde(default)]
+    pub exterior: Option<super::open::ExteriorSpec>,
 }
 
 /// `[ib]`: how the immersed boundary couples to the fluid.

@@ -22,10 +22,10 @@ pub const MAX_CELLS: usize = 1 << 26;
 pub const MAX_STEPS: f64 = 1e10;
 
 #[derive(Default)]
-struct Problems(Vec<Problem>);
+pub(super) struct Problems(pub(super) Vec<Problem>);
 
 impl Problems {
-    fn push(&mut self, path: impl Into<String>, message: impl Into<String>) {
+    pub(super) fn push(&mut self, path: impl Into<String>, message: impl Into<String>) {
         self.0.push(Problem {
             path: path.into(),
             message: message.into(),
@@ -33,30 +33,30 @@ impl Problems {
         });
     }
 
-    fn hint(&mut self, hint: impl Into<String>) {
+    pub(super) fn hint(&mut self, hint: impl Into<String>) {
         if let Some(p) = self.0.last_mut() {
             p.hint = Some(hint.into());
         }
     }
 
     /// `path = value: expected ...`, the common shape of a range error.
-    fn range(&mut self, path: &str, value: f64, expected: &str) {
+    pub(super) fn range(&mut self, path: &str, value: f64, expected: &str) {
         self.push(path, format!("{path} = {value}: expected {expected}"));
     }
 
-    fn positive(&mut self, path: &str, value: f64, unit: &str) {
+    pub(super) fn positive(&mut self, path: &str, value: f64, unit: &str) {
         if !(value.is_finite() && value > 0.0) {
             self.range(path, value, &format!("a finite value > 0 {unit}"));
         }
     }
 
-    fn non_negative(&mut self, path: &str, value: f64, unit: &str) {
+    pub(super) fn non_negative(&mut self, path: &str, value: f64, unit: &str) {
         if !(value.is_finite() && value >= 0.0) {
             self.range(path, value, &format!("a finite value ≥ 0 {unit}"));
         }
     }
 
-    fn finite(&mut self, path: &str, value: f64, unit: &str) {
+    pub(super) fn finite(&mut self, path: &str, value: f64, unit: &str) {
         if !value.is_finite() {
             self.range(path, value, &format!("a finite value {unit}"));
         }
@@ -90,6 +90,7 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
     solver(scene, &mut p);
     output(&scene.output, &mut p);
     immersed(scene, &mut p);
+    super::open::validate_open(scene, &mut p);
     p.0
 }
 
@@ -164,7 +165,8 @@ fn immersed(scene: &Scene, p: &mut Problems) {
                 ),
             );
         }
-        if !matches!(scene.boundary.south, SideSpec::Periodic) {
+        let open = v.layout == crate::vessel::VesselLayout::Open;
+        if !open && !matches!(scene.boundary.south, SideSpec::Periodic) {
             p.push("boundary.south", "the vessel's walls close through the periodic boundary in y: boundary.south and boundary.north must be periodic");
         }
     }

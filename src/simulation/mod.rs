@@ -19,6 +19,7 @@ use crate::scene::{
     Axis, ConvectionSpec, ExactSpec, IbSchemeSpec, InitialSpec, PressureSolverKind, ViscousSpec,
 };
 
+pub mod open;
 pub mod vessel;
 use std::io::Write;
 use std::path::PathBuf;
@@ -66,6 +67,15 @@ pub enum RunError {
 
 /// Builds the fluid solver the model describes.
 pub fn build_fluid(model: &Model) -> Result<FluidSolver, RunError> {
+    build_fluid_with(model, model.bc.clone())
+}
+
+/// Builds the fluid solver with the boundary values `bc` at t = 0 (the open vessel fills its
+/// inlet and outlet values before the solver records them as the n − ½ boundary pressure).
+pub fn build_fluid_with(
+    model: &Model,
+    bc: crate::grid::BoundaryConditions,
+) -> Result<FluidSolver, RunError> {
     let s = &model.scene;
     let convection = model.effects.iter().find_map(|e| match e {
         Effect::Convection { scheme } => Some(match scheme {
@@ -85,7 +95,7 @@ pub fn build_fluid(model: &Model) -> Result<FluidSolver, RunError> {
     };
     FluidSolver::new(
         model.grid.clone(),
-        model.bc.clone(),
+        bc,
         params,
         solver_params(model),
     )
@@ -177,7 +187,15 @@ pub fn run(
     progress: &mut dyn Progress,
 ) -> Result<RunReport, RunError> {
     let started = Instant::now();
-    let mut fluid = build_fluid(model)?;
+    let mut open = open::OpenDriver::new(model).map_err(RunError::Failed)?;
+    let mut bc0 = model.bc.clone();
+    if let Some(o) = open.as_mut() {
+        o.fill_bc(0.0, &model.grid, None, &mut bc0);
+    }
+    let mut fluid = build_fluid_with(model, bc0)?;
+    if let Some(o) = &open {
+        fluid.set_pressure(&o.initial_pressure(&model.grid));
+    }
     let grid = model.grid.clone();
     let exact = exact_flow(model);
     if model.scene.initial == InitialSpec::Exact {
@@ -191,7 +209,12 @@ pub fn run(
         ));
     }
     let mut ib = build_ib(model, &fluid)?;
-    let mut vessel = vessel::VesselDriver::new(model);
+    // The open vessel has its own driver; the periodic-box driver only runs the paper's box.
+    let mut vessel = if open.is_some() {
+        None
+    } else {
+        vessel::VesselDriver::new(model)
+    };
     let dt = model.dt;
     let out = &opts.out_dir;
     let mut series = std::io::BufWriter::new(std::fs::File::create(out.join("series.csv"))?);
@@ -201,6 +224,9 @@ pub fn run(
     )?;
     if vessel.is_some() {
         write!(series, ",{}", vessel::VESSEL_COLUMNS)?;
+    }
+    if let Some(o) = &open {
+        write!(series, ",{},{}", vessel::VESSEL_COLUMNS, o.extra_columns())?;
     }
     writeln!(series)?;
     let write_fields = model.scene.output.fields;
@@ -258,12 +284,25 @@ pub fn run(
                 );
                 write!(series, ",{}", row.csv())?;
             }
+            if let (Some(o), Some(ib)) = (open.as_mut(), ib.as_ref()) {
+                fluid.fill_velocity_ghosts();
+                let [l, r] = o.wall_index;
+                let (row, extra) = o.sample(
+                    &fluid,
+                    [&ib.structures[l].curve.x, &ib.structures[r].curve.x],
+                    t,
+                );
+                write!(series, ",{},{extra}", row.csv())?;
+            }
             writeln!(series)?;
         }
         if step == model.steps {
             break;
         }
         model.update_boundary_values(t + dt, &mut bc_next);
+        if let Some(o) = open.as_mut() {
+            o.fill_bc(t + dt, &grid, Some(&fluid.vel.v), &mut bc_next);
+        }
         if let Some(f) = force.as_mut() {
             let (fx, fy) = body_force(model, t + 0.5 * dt).unwrap_or((0.0, 0.0));
             f.u.fill(fx);
@@ -287,6 +326,9 @@ pub fn run(
         })?;
         if let Some(v) = vessel.as_mut() {
             v.after_step(&fluid, t + dt);
+        }
+        if let Some(o) = open.as_mut() {
+            o.after_step(&fluid, dt);
         }
         let umax = fluid.vel.max_abs();
         if !umax.is_finite() || umax > blowup {
@@ -321,9 +363,13 @@ pub fn run(
         "final_rel_l2_error": last_error,
         "effects": model.effects.iter().map(|e| e.name()).collect::<Vec<_>>(),
     });
-    if let Some(v) = &vessel {
+    let samples = vessel
+        .as_ref()
+        .map(|v| &v.samples)
+        .or(open.as_ref().map(|o| &o.samples));
+    if let Some(samples) = samples {
         let period = model.scene.time.period;
-        let cycle = crate::diagnostics::cycle::last_cycle(&v.samples, period);
+        let cycle = crate::diagnostics::cycle::last_cycle(samples, period);
         let obj = summary.as_object_mut().expect("summary is an object");
         match cycle {
             Some(c) => {

@@ -35,7 +35,7 @@
 //! every spacing is within ½/N of ds (0.4% for a 1 cm bridge at ds = h/2 on the paper's grid)
 //! and segment ends fall on points: each segment owns its first point, not its last.
 
-use super::shape::{Side, VesselSpec};
+use super::shape::{Side, VesselLayout, VesselSpec};
 use super::VesselError;
 use std::ops::Range;
 
@@ -48,6 +48,9 @@ pub enum SegmentKind {
     Bridge,
     /// The compliant arterial wall.
     Artery,
+    /// Stiff end piece of an open vessel, from the artery's end to the domain's side: it holds
+    /// the wall end in place (target springs of the bridges' stiffness, no mass).
+    Anchor,
 }
 
 /// One wall as plain data: Lagrangian points with their segment labels.
@@ -176,10 +179,16 @@ pub fn build_walls(spec: &VesselSpec, ds: f64) -> Result<VesselWalls, VesselErro
             reason: "must be finite and > 0".into(),
         });
     }
-    let shortest = spec
-        .bridge_length
-        .min(spec.reservoir_length())
-        .min(spec.artery_top_y - spec.artery_bottom_y);
+    let artery = spec.artery_top_y - spec.artery_bottom_y;
+    let shortest = match spec.layout {
+        VesselLayout::PeriodicBox => spec
+            .bridge_length
+            .min(spec.reservoir_length())
+            .min(artery),
+        VesselLayout::Open => spec.anchor_lengths()[0]
+            .min(spec.anchor_lengths()[1])
+            .min(artery),
+    };
     if shortest / ds < 4.0 {
         return Err(VesselError::InvalidSpec {
             key: "vessel.ds".into(),
@@ -187,11 +196,51 @@ pub fn build_walls(spec: &VesselSpec, ds: f64) -> Result<VesselWalls, VesselErro
             reason: format!("too coarse for the shortest segment ({shortest} cm): need ≥ 4 points"),
         });
     }
+    let build = match spec.layout {
+        VesselLayout::PeriodicBox => build_side,
+        VesselLayout::Open => build_open_side,
+    };
     Ok(VesselWalls {
-        left: build_side(spec, Side::Left, ds),
-        right: build_side(spec, Side::Right, ds),
+        left: build(spec, Side::Left, ds),
+        right: build(spec, Side::Right, ds),
         ds,
     })
+}
+
+/// The open layout: one open curve from y = L − ds/2 down to y = ds/2 — upper anchor, artery,
+/// lower anchor. The end points stay half a spacing inside the domain so that no point sits on
+/// a side; their kernel stencils are folded at the side (src/ib/transfer.rs), and the stiff
+/// anchors keep them there.
+fn build_open_side(spec: &VesselSpec, side: Side, ds: f64) -> WallCurve {
+    let top = spec.artery_top_y;
+    let bottom = spec.artery_bottom_y;
+    let l = spec.domain_length;
+    let graph = |a: f64, b: f64| {
+        move |s: f64| {
+            let y = a + (b - a) * s;
+            [spec.wall_x(side, y), y]
+        }
+    };
+    let end = 0.5 * ds;
+    let anchor_top = resample(graph(l - end, top), ds);
+    let artery = resample(graph(top, bottom), ds);
+    // `resample` leaves out the end point: the lower anchor adds it at y = ds/2.
+    let mut anchor_bottom = resample(graph(bottom, end), ds);
+    anchor_bottom.push([spec.wall_x(side, end), end]);
+    let mut curve = WallCurve {
+        name: match side {
+            Side::Left => "left".into(),
+            Side::Right => "right".into(),
+        },
+        points: Vec::new(),
+        segment_of_point: Vec::new(),
+        segments: Vec::new(),
+        closed_periodic_y: None,
+    };
+    curve.push_segment(SegmentKind::Anchor, anchor_top);
+    curve.push_segment(SegmentKind::Artery, artery);
+    curve.push_segment(SegmentKind::Anchor, anchor_bottom);
+    curve
 }
 
 fn build_side(spec: &VesselSpec, side: Side, ds: f64) -> WallCurve {
@@ -255,6 +304,31 @@ mod tests {
         assert_eq!(pts.len(), 150);
         for w in pts.windows(2) {
             assert!((dist(w[0], w[1]) - 0.01).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn open_layout_runs_side_to_side_in_three_segments() {
+        let spec = VesselSpec {
+            layout: VesselLayout::Open,
+            artery_bottom_y: 1.0,
+            artery_top_y: 11.0,
+            domain_length: 12.0,
+            ..VesselSpec::default()
+        };
+        let ds = 0.125 / 2.0;
+        let walls = build_walls(&spec, ds).unwrap();
+        let kinds: Vec<SegmentKind> = walls.right.segments.iter().map(|(k, _)| *k).collect();
+        use SegmentKind::*;
+        assert_eq!(kinds, vec![Anchor, Artery, Anchor]);
+        assert!(walls.right.closed_periodic_y.is_none());
+        let (first, last) = (walls.right.points[0], *walls.right.points.last().unwrap());
+        assert!((first[1] - (12.0 - ds / 2.0)).abs() < 1e-12);
+        assert!((last[1] - ds / 2.0).abs() < 1e-12);
+        // The anchors continue the artery's end radii.
+        assert!((first[0] - 0.925).abs() < 1e-12 && (last[0] - 0.78).abs() < 1e-12);
+        for w in walls.right.spacings() {
+            assert!((w - ds).abs() < 0.05 * ds, "{w}");
         }
     }
 

@@ -7,6 +7,7 @@
 //! over the remaining 4 cm through the periodic wrap. See [`geometry`] for the sketch.
 
 pub mod centerline;
+pub mod open;
 pub mod geometry;
 pub mod regions;
 pub mod shape;
@@ -14,7 +15,7 @@ pub mod shape;
 pub use centerline::{load_centerline, parse_centerline, CenterlinePoint, CenterlineVessel};
 pub use geometry::{build_walls, SegmentKind, VesselWalls, WallCurve};
 pub use regions::{build_regions, CrossSection, DrivingRegion, Rect, RegionSpec, VesselRegions};
-pub use shape::{Side, VesselSpec, WallShape};
+pub use shape::{Side, VesselLayout, VesselSpec, WallShape};
 
 /// Bad vessel input: every variant names where it came from.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -233,8 +233,18 @@ pub fn build_regions(
     };
     let top = spec.artery_top_y;
     let bottom = spec.artery_bottom_y;
-    let up = driving(top, top + spec.bridge_length, "Ω_up")?;
-    let dw = driving(bottom - spec.bridge_length, bottom, "Ω_dw")?;
+    // In the open layout there is no driving: `up`/`dw` are the anchors' lumens, where the
+    // inlet and outlet profiles and the v_up/v_dw probes refer to.
+    let (up, dw) = match spec.layout {
+        super::VesselLayout::PeriodicBox => (
+            driving(top, top + spec.bridge_length, "Ω_up")?,
+            driving(bottom - spec.bridge_length, bottom, "Ω_dw")?,
+        ),
+        super::VesselLayout::Open => (
+            driving(top, spec.domain_length, "the upper anchor")?,
+            driving(0.0, bottom, "the lower anchor")?,
+        ),
+    };
 
     let mid = CrossSection::at(spec, spec.mid_y());
     let y = [mid.y - rs.probe_half_length, mid.y + rs.probe_half_length];

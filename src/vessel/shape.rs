@@ -50,6 +50,20 @@ impl WallShape {
     }
 }
 
+/// How the vessel meets the domain's upstream and downstream sides.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum VesselLayout {
+    /// The paper's periodic box: bridges, soft reservoir walls through the wrap, driving
+    /// regions and the Eq. 18 feedback (docs/model.md A3).
+    #[default]
+    PeriodicBox,
+    /// A real inlet (north side) and outlets (south side): the wall runs from side to side,
+    /// its ends held by stiff anchors over `[0, artery_bottom_y]` and `[artery_top_y,
+    /// domain_length]`; no reservoir, no bridges (docs/boundaries.md).
+    Open,
+}
+
 /// The left (x < 0) or right (x > 0) wall.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -102,6 +116,9 @@ fn d_length() -> f64 {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct VesselSpec {
+    /// `periodic_box` (the paper, default) or `open` (real inlet and outlets).
+    #[serde(default)]
+    pub layout: VesselLayout,
     #[serde(default)]
     pub shape: WallShape,
     /// Radius at the artery's upstream (top) end (0.925 cm).
@@ -149,6 +166,7 @@ pub struct VesselSpec {
 impl Default for VesselSpec {
     fn default() -> Self {
         Self {
+            layout: VesselLayout::PeriodicBox,
             shape: WallShape::Normal,
             r_up: d_r_up(),
             r_dw: d_r_dw(),
@@ -228,21 +246,42 @@ impl VesselSpec {
                 format!("must exceed artery_bottom_y = {}", self.artery_bottom_y),
             ));
         }
-        if self.artery_bottom_y - self.bridge_length < 0.0 {
+        if self.layout == VesselLayout::Open {
+            // The anchors fill the spans between the artery's ends and the sides.
+            if self.artery_bottom_y <= 0.0 {
+                return Err(invalid(
+                    "artery_bottom_y",
+                    self.artery_bottom_y,
+                    "must be > 0: the lower anchor spans [0, artery_bottom_y]",
+                ));
+            }
+            if self.artery_top_y >= self.domain_length {
+                return Err(invalid(
+                    "artery_top_y",
+                    self.artery_top_y,
+                    format!(
+                        "must be < domain_length = {}: the upper anchor spans [artery_top_y, domain_length]",
+                        self.domain_length
+                    ),
+                ));
+            }
+        } else if self.artery_bottom_y - self.bridge_length < 0.0 {
             return Err(invalid(
                 "artery_bottom_y",
                 self.artery_bottom_y,
                 "leaves no room for the lower bridge above y = 0",
             ));
         }
-        if self.artery_top_y + self.bridge_length > self.domain_length {
+        if self.layout == VesselLayout::PeriodicBox
+            && self.artery_top_y + self.bridge_length > self.domain_length
+        {
             return Err(invalid(
                 "artery_top_y",
                 self.artery_top_y,
                 "leaves no room for the upper bridge below the domain's top",
             ));
         }
-        if self.reservoir_length() <= 0.0 {
+        if self.layout == VesselLayout::PeriodicBox && self.reservoir_length() <= 0.0 {
             return Err(invalid(
                 "bridge_length",
                 self.bridge_length,
@@ -370,6 +409,14 @@ impl VesselSpec {
                 base + (r - mid_base) * (4.0 * t * (1.0 - t)).powi(3)
             }
         }
+    }
+
+    /// Length of the lower and upper anchors of the open layout.
+    pub fn anchor_lengths(&self) -> [f64; 2] {
+        [
+            self.artery_bottom_y,
+            self.domain_length - self.artery_top_y,
+        ]
     }
 
     /// Lagrangian spacing: `ds`, else h/2.

@@ -1,0 +1,223 @@
+//! Scene → the open vessel's boundary: the face kinds of the upstream (north) and downstream
+//! (south) sides, the inlet waveform, and each outlet's model with its parameters resolved
+//! (Windkessel fitted if asked) and its state initialised (docs/boundaries.md).
+
+use crate::boundary::{fit_to_waveform, OutletModel, ResistanceOutlet, Waveform, Windkessel};
+use crate::grid::{FaceBc, Grid, SideBc};
+use crate::model::DtLimit;
+use crate::scene::{OpenInletSpec, OutletKind, Scene};
+use crate::units::mmhg_to_dyn;
+use crate::vessel::open::{open_faces, OpenFaces};
+use crate::vessel::VesselLayout;
+use std::ops::Range;
+
+/// Harmonics used to initialise a Windkessel on its periodic solution.
+const INIT_HARMONICS: usize = 40;
+
+/// One outlet, ready to run.
+#[derive(Clone, Debug)]
+pub struct ResolvedOutlet {
+    pub name: String,
+    pub kind: OutletKind,
+    /// Faces of the south side.
+    pub faces: Range<usize>,
+    /// The pressure law, initialised at t = 0.
+    pub model: OutletModel,
+    /// p̃(t) in dyn/cm², when the outlet has a target.
+    pub target: Option<Waveform>,
+    pub backflow: Option<f64>,
+    /// One line for `check`.
+    pub detail: String,
+    /// Explicit-coupling limit of a resistive outlet.
+    pub limit: Option<DtLimit>,
+}
+
+/// Everything the open-vessel driver needs at run time.
+#[derive(Clone, Debug)]
+pub struct OpenBoundary {
+    pub faces: OpenFaces,
+    pub inlet: OpenInletSpec,
+    /// Centre velocity at the inlet (cm/s, positive downstream), scaled.
+    pub inlet_waveform: Waveform,
+    pub outlets: Vec<ResolvedOutlet>,
+    pub exterior_backflow: Option<f64>,
+}
+
+impl OpenBoundary {
+    /// The inflow Q(t) = (4/3) R_up v_c(t) [cm²/s] of the parabolic (and Womersley) inlet.
+    pub fn inflow_waveform(&self) -> Waveform {
+        self.inlet_waveform
+            .scaled(4.0 / 3.0 * self.faces.inlet_lumen[1])
+    }
+
+    /// The face kinds of the north and south sides.
+    pub fn sides(&self, nx: usize) -> (SideBc, SideBc) {
+        let open = FaceBc::Pressure { traction: true };
+        let mut north = SideBc::uniform(FaceBc::Velocity, nx);
+        let mut south = SideBc::uniform(FaceBc::Velocity, nx);
+        for r in &self.faces.exterior_north {
+            north.kinds[r.clone()].fill(open);
+        }
+        for r in &self.faces.exterior_south {
+            south.kinds[r.clone()].fill(open);
+        }
+        for o in &self.outlets {
+            south.kinds[o.faces.clone()].fill(FaceBc::Pressure {
+                traction: o.model.is_traction(),
+            });
+        }
+        (north, south)
+    }
+}
+
+/// `Ok(None)` unless the scene is an open vessel; errors are `(scene key, message)`.
+pub fn resolve(
+    scene: &Scene,
+    grid: &Grid,
+    origin: &str,
+) -> Result<Option<OpenBoundary>, (String, String)> {
+    let Some(spec) = scene
+        .vessel
+        .as_ref()
+        .filter(|v| v.layout == VesselLayout::Open)
+    else {
+        return Ok(None);
+    };
+    let inlet = scene.inlet.clone().ok_or_else(|| {
+        (
+            "inlet".to_string(),
+            "an open vessel needs [inlet]".to_string(),
+        )
+    })?;
+    let exterior = scene.exterior.clone().unwrap_or_default();
+    let ranges: Vec<Option<(f64, f64)>> = scene
+        .outlets
+        .iter()
+        .map(|o| o.from.zip(o.to))
+        .collect();
+    let faces = open_faces(spec, grid.x0, grid.hx, grid.nx, &ranges, exterior.gap_cells)?;
+    let load = |key: String, name: &str, factor: f64| {
+        crate::waveforms::load(name, origin)
+            .map(|w| w.scaled(factor))
+            .map_err(|e| (key, e))
+    };
+    let inlet_waveform = load(
+        "inlet.waveform".into(),
+        &inlet.waveform,
+        inlet.velocity_scale,
+    )?;
+    let inflow = inlet_waveform.scaled(4.0 / 3.0 * faces.inlet_lumen[1]);
+    let rho = scene.fluid.density;
+    let column = spec.domain_length;
+    let mut outlets = Vec::new();
+    for (k, (o, range)) in scene.outlets.iter().zip(&faces.outlets).enumerate() {
+        let key = |f: &str| format!("outlets.{k}.{f}");
+        let target = match o.target() {
+            Some((w, scale)) => Some(load(
+                key("pressure_waveform"),
+                &w,
+                scale * crate::units::DYN_PER_CM2_PER_MMHG,
+            )?),
+            None => None,
+        };
+        let width = range.len() as f64 * grid.hx;
+        // Explicit coupling of a resistance R: dt < 2ρℓ/(R w) (module docs of boundary::outlet).
+        let limit = |r: f64, what: &str| {
+            (r > 0.0).then(|| DtLimit {
+                dt: 2.0 * rho * column / (r * width),
+                reason: format!(
+                    "explicit {what} coupling 2ρℓ/(R w), ℓ = {column} cm, w = {width} cm"
+                ),
+            })
+        };
+        let p_ref = mmhg_to_dyn(o.p_ref_mmhg);
+        let need_target = || {
+            target.clone().ok_or_else(|| {
+                (
+                    key("pressure_waveform"),
+                    "this outlet needs a pressure waveform".to_string(),
+                )
+            })
+        };
+        let (model, detail, limit) = match o.kind {
+            OutletKind::Pressure => (
+                OutletModel::Pressure(need_target()?),
+                "p = p̃(t)".to_string(),
+                None,
+            ),
+            OutletKind::Traction => (
+                OutletModel::Traction(need_target()?),
+                "p − μ∂u_n/∂n = p̃(t), time-centred".to_string(),
+                None,
+            ),
+            OutletKind::Resistance => {
+                let r = o.resistance.unwrap_or(0.0);
+                let law = ResistanceOutlet::new(r, p_ref).map_err(|e| (key("resistance"), e.to_string()))?;
+                (
+                    OutletModel::Resistance {
+                        law,
+                        q: inflow.value(0.0),
+                    },
+                    format!("p = p_ref + R Q, R = {r:.4e} dyn·s/cm⁴"),
+                    limit(r, "resistance"),
+                )
+            }
+            OutletKind::Windkessel => {
+                let (r_p, c, r_d, how) = if o.fit {
+                    let fit = fit_to_waveform(&need_target()?, &inflow, p_ref)
+                        .map_err(|e| (key("fit"), e.to_string()))?;
+                    (
+                        fit.r_p,
+                        fit.c,
+                        fit.r_d,
+                        format!(
+                            "fitted to the target: {:.1}/{:.1} mmHg",
+                            crate::units::dyn_to_mmhg(fit.systolic),
+                            crate::units::dyn_to_mmhg(fit.diastolic)
+                        ),
+                    )
+                } else {
+                    (
+                        o.r_proximal.unwrap_or(0.0),
+                        o.compliance.unwrap_or(0.0),
+                        o.r_distal.unwrap_or(0.0),
+                        "given".to_string(),
+                    )
+                };
+                let mut wk =
+                    Windkessel::new(r_p, c, r_d, p_ref).map_err(|e| (key("kind"), e.to_string()))?;
+                // Start on the periodic solution for the inflow (the outlet carries it up to
+                // the ≈ 5% the artery stores): no start-up transient to wait out.
+                wk.initialise_periodic(&inflow, 0.0, INIT_HARMONICS);
+                (
+                    OutletModel::Windkessel(wk),
+                    format!(
+                        "RCR R_p = {r_p:.4e}, C = {c:.4e}, R_d = {r_d:.4e} ({how}), initialised periodic"
+                    ),
+                    limit(r_p, "Windkessel (R_p)"),
+                )
+            }
+        };
+        let detail = match o.backflow {
+            Some(b) => format!("{detail}, backflow β = {b}"),
+            None => detail,
+        };
+        outlets.push(ResolvedOutlet {
+            name: o.name.clone(),
+            kind: o.kind,
+            faces: range.clone(),
+            model,
+            target,
+            backflow: o.backflow,
+            detail,
+            limit,
+        });
+    }
+    Ok(Some(OpenBoundary {
+        faces,
+        inlet,
+        inlet_waveform,
+        outlets,
+        exterior_backflow: exterior.backflow,
+    }))
+}
