@@ -450,7 +450,8 @@ impl Model {
                 .as_ref()
                 .and_then(|o| o.outlets.iter().find_map(|x| x.target.clone())),
         };
-        let inlet_waveform = inlet_waveform.or_else(|| open.as_ref().map(|o| o.inlet_waveform.clone()));
+        let inlet_waveform =
+            inlet_waveform.or_else(|| open.as_ref().map(|o| o.inlet_waveform.clone()));
         let mut model = Model {
             name: loaded.name.clone(),
             origin: loaded.origin.clone(),
@@ -614,7 +615,15 @@ fn open_effects(
         dt: h * h * fluid.density / (4.0 * fluid.viscosity),
         reason: format!("traction faces, explicit viscous stress: h²ρ/(4μ), h = {h} cm"),
     });
-    let at = |r: &Range<usize>| format!("faces {}..{} (x ∈ [{:.4}, {:.4}] cm)", r.start, r.end, grid.x0 + r.start as f64 * h, grid.x0 + r.end as f64 * h);
+    let at = |r: &Range<usize>| {
+        format!(
+            "faces {}..{} (x ∈ [{:.4}, {:.4}] cm)",
+            r.start,
+            r.end,
+            grid.x0 + r.start as f64 * h,
+            grid.x0 + r.end as f64 * h
+        )
+    };
     let mut out = vec![Effect::Open(OpenEffect {
         part: "open inlet",
         detail: format!(
@@ -630,7 +639,13 @@ fn open_effects(
     for x in &o.outlets {
         out.push(Effect::Open(OpenEffect {
             part: "open outlet",
-            detail: format!("{} ({}): south side {}, {}", x.name, x.kind.name(), at(&x.faces), x.detail),
+            detail: format!(
+                "{} ({}): south side {}, {}",
+                x.name,
+                x.kind.name(),
+                at(&x.faces),
+                x.detail
+            ),
             limit: x.limit.clone(),
         }));
     }
@@ -639,7 +654,12 @@ fn open_effects(
         .exterior_north
         .iter()
         .map(|r| format!("north {}", at(r)))
-        .chain(o.faces.exterior_south.iter().map(|r| format!("south {}", at(r))))
+        .chain(
+            o.faces
+                .exterior_south
+                .iter()
+                .map(|r| format!("south {}", at(r))),
+        )
         .collect();
     out.push(Effect::Open(OpenEffect {
         part: "open exterior",

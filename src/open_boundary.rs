@@ -90,11 +90,7 @@ pub fn resolve(
         )
     })?;
     let exterior = scene.exterior.clone().unwrap_or_default();
-    let ranges: Vec<Option<(f64, f64)>> = scene
-        .outlets
-        .iter()
-        .map(|o| o.from.zip(o.to))
-        .collect();
+    let ranges: Vec<Option<(f64, f64)>> = scene.outlets.iter().map(|o| o.from.zip(o.to)).collect();
     let faces = open_faces(spec, grid.x0, grid.hx, grid.nx, &ranges, exterior.gap_cells)?;
     let load = |key: String, name: &str, factor: f64| {
         crate::waveforms::load(name, origin)
@@ -152,7 +148,8 @@ pub fn resolve(
             ),
             OutletKind::Resistance => {
                 let r = o.resistance.unwrap_or(0.0);
-                let law = ResistanceOutlet::new(r, p_ref).map_err(|e| (key("resistance"), e.to_string()))?;
+                let law = ResistanceOutlet::new(r, p_ref)
+                    .map_err(|e| (key("resistance"), e.to_string()))?;
                 (
                     OutletModel::Resistance {
                         law,
@@ -184,8 +181,8 @@ pub fn resolve(
                         "given".to_string(),
                     )
                 };
-                let mut wk =
-                    Windkessel::new(r_p, c, r_d, p_ref).map_err(|e| (key("kind"), e.to_string()))?;
+                let mut wk = Windkessel::new(r_p, c, r_d, p_ref)
+                    .map_err(|e| (key("kind"), e.to_string()))?;
                 // Start on the periodic solution for the inflow (the outlet carries it up to
                 // the ≈ 5% the artery stores): no start-up transient to wait out.
                 wk.initialise_periodic(&inflow, 0.0, INIT_HARMONICS);

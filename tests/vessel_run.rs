@@ -62,8 +62,7 @@ fn normal_artery_short_run() {
         "output.fields=false".to_string(),
         "output.series_every=5".to_string(),
     ];
-    let loaded =
-        load_scene(Path::new("cases/normal_quick.toml"), &overrides).expect("scene loads");
+    let loaded = load_scene(Path::new("cases/normal_quick.toml"), &overrides).expect("scene loads");
     let model = Model::from_scene(&loaded).expect("model builds");
     let opts = RunOptions {
         out_dir: dir.path().to_path_buf(),

@@ -176,7 +176,9 @@ pub(super) fn validate_open(scene: &super::Scene, p: &mut super::validate::Probl
             if given {
                 p.push(
                     key,
-                    format!("[{key}] belongs to an open vessel: expected [vessel] layout = \"open\""),
+                    format!(
+                        "[{key}] belongs to an open vessel: expected [vessel] layout = \"open\""
+                    ),
                 );
             }
         }
@@ -235,31 +237,53 @@ pub(super) fn validate_open(scene: &super::Scene, p: &mut super::validate::Probl
     for (k, o) in scene.outlets.iter().enumerate() {
         let key = |f: &str| format!("outlets.{k}.{f}");
         let good_name = !o.name.is_empty()
-            && o.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            && o.name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !good_name {
             p.push(
                 key("name"),
-                format!("{} = {:?}: expected letters, digits or _ (it names the series.csv columns)", key("name"), o.name),
+                format!(
+                    "{} = {:?}: expected letters, digits or _ (it names the series.csv columns)",
+                    key("name"),
+                    o.name
+                ),
             );
         }
         if scene.outlets[..k].iter().any(|other| other.name == o.name) {
             p.push(
                 key("name"),
-                format!("{} = {:?}: another outlet has this name", key("name"), o.name),
+                format!(
+                    "{} = {:?}: another outlet has this name",
+                    key("name"),
+                    o.name
+                ),
             );
         }
         match (o.from, o.to) {
             (Some(a), Some(b)) => {
                 if !(a.is_finite() && b.is_finite() && a < b) {
-                    p.push(key("to"), format!("{} = [{a}, {b}]: expected from < to (cm along x)", key("from")));
+                    p.push(
+                        key("to"),
+                        format!(
+                            "{} = [{a}, {b}]: expected from < to (cm along x)",
+                            key("from")
+                        ),
+                    );
                 }
             }
             (None, None) if several => p.push(
                 key("from"),
-                format!("{}: with several outlets each needs from and to (cm along x)", key("from")),
+                format!(
+                    "{}: with several outlets each needs from and to (cm along x)",
+                    key("from")
+                ),
             ),
             (None, None) => {}
-            _ => p.push(key("to"), format!("{}: give both from and to, or neither", key("from"))),
+            _ => p.push(
+                key("to"),
+                format!("{}: give both from and to, or neither", key("from")),
+            ),
         }
         p.finite(&key("pressure_scale"), o.pressure_scale, "");
         p.finite(&key("p_ref_mmhg"), o.p_ref_mmhg, "in mmHg");
@@ -299,7 +323,10 @@ pub(super) fn validate_open(scene: &super::Scene, p: &mut super::validate::Probl
                 match o.resistance {
                     None => p.push(
                         key("resistance"),
-                        format!("{}: a resistance outlet needs resistance (dyn·s/cm⁴)", key("resistance")),
+                        format!(
+                            "{}: a resistance outlet needs resistance (dyn·s/cm⁴)",
+                            key("resistance")
+                        ),
                     ),
                     Some(r) => p.non_negative(&key("resistance"), r, "in dyn·s/cm⁴"),
                 }

@@ -93,13 +93,8 @@ pub fn build_fluid_with(
             ViscousSpec::CrankNicolson => ViscousTreatment::CrankNicolson,
         },
     };
-    FluidSolver::new(
-        model.grid.clone(),
-        bc,
-        params,
-        solver_params(model),
-    )
-    .map_err(|e| RunError::Failed(e.to_string()))
+    FluidSolver::new(model.grid.clone(), bc, params, solver_params(model))
+        .map_err(|e| RunError::Failed(e.to_string()))
 }
 
 /// The linear-solver settings of the scene.

@@ -78,7 +78,11 @@ impl InletFaces {
                 let n = w.modes().len();
                 let table = faces
                     .clone()
-                    .map(|f| (0..n).map(|k| average(f, &|s| w.mode_profile(k, s))).collect())
+                    .map(|f| {
+                        (0..n)
+                            .map(|k| average(f, &|s| w.mode_profile(k, s)))
+                            .collect()
+                    })
                     .collect();
                 Some((table, 2.0 * PI / w.period()))
             }
@@ -244,7 +248,11 @@ impl OpenDriver {
     /// tissue (the wall is preloaded to hold the jump, `wall.initial_pressure`), so the
     /// first step sees no impulse.
     pub fn initial_pressure(&self, grid: &Grid) -> ndarray::Array2<f64> {
-        let p0 = self.open.outlets.first().map_or(0.0, |o| o.model.pressure(0.0));
+        let p0 = self
+            .open
+            .outlets
+            .first()
+            .map_or(0.0, |o| o.model.pressure(0.0));
         let mut p = grid.cell_array();
         let spec = &self.vessel.spec;
         for j in 0..grid.ny {
@@ -271,7 +279,12 @@ impl OpenDriver {
     pub fn after_step(&mut self, fluid: &FluidSolver, dt: f64) {
         let g = &fluid.grid;
         for (k, o) in self.open.outlets.iter_mut().enumerate() {
-            let q = o.faces.clone().map(|i| south_out(&fluid.vel.v, i)).sum::<f64>() * g.hx;
+            let q = o
+                .faces
+                .clone()
+                .map(|i| south_out(&fluid.vel.v, i))
+                .sum::<f64>()
+                * g.hx;
             self.q_out[k] = q;
             o.model.advance(q, dt);
         }
@@ -316,8 +329,8 @@ impl OpenDriver {
         };
         let xl = crossing_x(walls[0], artery(0), y_mid).unwrap_or(f64::NAN);
         let xr = crossing_x(walls[1], artery(1), y_mid).unwrap_or(f64::NAN);
-        let transmural = mean_pressure(g, &fluid.p, &r.probe_in)
-            - mean_pressure_union(g, &fluid.p, &r.probe_ex);
+        let transmural =
+            mean_pressure(g, &fluid.p, &r.probe_in) - mean_pressure_union(g, &fluid.p, &r.probe_ex);
         let q_up = -self
             .inlet
             .faces

@@ -181,10 +181,7 @@ pub fn build_walls(spec: &VesselSpec, ds: f64) -> Result<VesselWalls, VesselErro
     }
     let artery = spec.artery_top_y - spec.artery_bottom_y;
     let shortest = match spec.layout {
-        VesselLayout::PeriodicBox => spec
-            .bridge_length
-            .min(spec.reservoir_length())
-            .min(artery),
+        VesselLayout::PeriodicBox => spec.bridge_length.min(spec.reservoir_length()).min(artery),
         VesselLayout::Open => spec.anchor_lengths()[0]
             .min(spec.anchor_lengths()[1])
             .min(artery),

@@ -7,8 +7,8 @@
 //! over the remaining 4 cm through the periodic wrap. See [`geometry`] for the sketch.
 
 pub mod centerline;
-pub mod open;
 pub mod geometry;
+pub mod open;
 pub mod regions;
 pub mod shape;
 

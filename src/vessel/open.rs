@@ -30,8 +30,19 @@ pub struct OpenFaces {
 }
 
 fn lumen_at(spec: &VesselSpec, y: f64) -> [f64; 2] {
-    let (l, r) = (spec.wall_x(WallSide::Left, y), spec.wall_x(WallSide::Right, y));
+    let (l, r) = (
+        spec.wall_x(WallSide::Left, y),
+        spec.wall_x(WallSide::Right, y),
+    );
     [0.5 * (l + r), 0.5 * (r - l)]
+}
+
+/// Faces lying entirely within [a, b].
+fn inside(x0: f64, h: f64, n: usize, a: f64, b: f64) -> Range<usize> {
+    let eps = 1e-9;
+    let first = ((a - x0) / h - eps).ceil().max(0.0) as usize;
+    let end = (((b - x0) / h + eps).floor().max(0.0) as usize).min(n);
+    first..end.max(first)
 }
 
 /// Faces overlapping the open interval (a, b).
@@ -56,6 +67,11 @@ pub fn open_faces(
     let lumen_faces = |[c, r]: [f64; 2]| overlapping(x0, h, nx, c - r, c + r);
     let inlet = lumen_faces(inlet_lumen);
     let south = lumen_faces(outlet_lumen);
+    // Outlet faces lie wholly inside the lumen: a pressure face straddling the wall would hold
+    // the lumen pressure on the tissue side of the wall end and drive a leak around it
+    // (measured: half the mean flow bypassed the outlet at h = 1/8 before this).
+    let [c, r] = outlet_lumen;
+    let south_inside = inside(x0, h, nx, c - r, c + r);
     let gap = gap_cells.ceil().max(0.0) as usize;
     let exterior = |lumen: &Range<usize>| -> Vec<Range<usize>> {
         let mut out = Vec::new();
@@ -79,16 +95,16 @@ pub fn open_faces(
     let mut ranges: Vec<Range<usize>> = Vec::new();
     for (k, o) in outlets.iter().enumerate() {
         let range = match o {
-            None => south.clone(),
+            None => south_inside.clone(),
             Some((a, b)) => crate::scene::validate::segment_faces(x0, h, nx, *a, *b),
         };
-        if range.is_empty() || range.start < south.start || range.end > south.end {
+        if range.is_empty() || range.start < south_inside.start || range.end > south_inside.end {
             return Err((
                 format!("outlets.{k}.from"),
                 format!(
                     "the outlet must hold at least one face within the lumen's faces x ∈ [{}, {}] cm",
-                    x0 + south.start as f64 * h,
-                    x0 + south.end as f64 * h
+                    x0 + south_inside.start as f64 * h,
+                    x0 + south_inside.end as f64 * h
                 ),
             ));
         }
@@ -130,12 +146,15 @@ mod tests {
         // R_up = 0.925: faces overlapping (−0.925, 0.925) are 8..24 (x from −1 to 1).
         assert_eq!(f.inlet, 8..24);
         assert_eq!(f.exterior_north, vec![0..5, 27..32]);
-        // R_dw = 0.78: (−0.78, 0.78) → faces 9..23.
-        assert_eq!(f.outlets, vec![9..23]);
+        // R_dw = 0.78: faces wholly inside [−0.78, 0.78] are 10..22 (x from −0.75 to 0.75);
+        // the stub counts from the faces overlapping the lumen, 9..23.
+        assert_eq!(f.outlets, vec![10..22]);
         assert_eq!(f.exterior_south, vec![0..6, 26..32]);
         assert!(open_faces(&spec, -2.0, 0.125, 32, &[None], 9.0).is_err());
-        let two = [Some((-0.78, 0.0)), Some((0.0, 0.78))];
+        let two = [Some((-0.75, 0.0)), Some((0.0, 0.75))];
         let f = open_faces(&spec, -2.0, 0.125, 32, &two, 3.0).unwrap();
         assert_eq!(f.outlets, vec![10..16, 16..22]);
+        let wide = [Some((-0.78, 0.78))];
+        assert!(open_faces(&spec, -2.0, 0.125, 32, &wide, 3.0).is_ok());
     }
 }

@@ -413,10 +413,7 @@ impl VesselSpec {
 
     /// Length of the lower and upper anchors of the open layout.
     pub fn anchor_lengths(&self) -> [f64; 2] {
-        [
-            self.artery_bottom_y,
-            self.domain_length - self.artery_top_y,
-        ]
+        [self.artery_bottom_y, self.domain_length - self.artery_top_y]
     }
 
     /// Lagrangian spacing: `ds`, else h/2.
