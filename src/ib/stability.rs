@@ -74,9 +74,12 @@ pub fn bending_dt(c_b: f64, ctx: &StabilityContext) -> f64 {
     oscillator_dt(q * c_b / ctx.ds_min.powi(4), ctx.fluid_mass())
 }
 
-/// Damping treated explicitly: `m_f ẋ = −c_r x` under forward Euler needs `c_r dt/m_f < 2`.
+/// Damping treated explicitly: `m_f ẋ = −c_r ẋ`-type decay under forward Euler needs
+/// `c_r dt/m_f < 2`, but measured in the vessel (32×128, ds = h/2, midpoint scheme) the runs
+/// go unstable at half of that — c_r = 4000: unstable at dt = 1e-4 s, stable at 8e-5 s;
+/// c_r = 8000: unstable at 5e-5 s, stable at 4e-5 s — so the limit is `c_r dt/m_f < 1`.
 pub fn damping_dt(c_r: f64, ctx: &StabilityContext) -> f64 {
-    2.0 * ctx.fluid_mass() / c_r
+    ctx.fluid_mass() / c_r
 }
 
 /// Stretching: neighbour springs of modulus `T` (tension per strain, dyn/cm) give the saw-tooth
