@@ -185,7 +185,10 @@ mod tests {
         assert_eq!(limits[1].dt, stability::damping_dt(8000.0, &ctx));
         assert_eq!(limits[2].dt, stability::bending_dt(40.0, &ctx));
         let bind = stability::binding(&limits).unwrap();
-        assert!(bind.reason.starts_with("bending"), "{}", bind.reason);
+        let smallest = limits.iter().map(|l| l.dt).fold(f64::INFINITY, f64::min);
+        assert_eq!(bind.dt, smallest);
+        // At c_r = 8000 and this spacing the explicit damping binds, ahead of bending.
+        assert!(bind.reason.starts_with("wall damping"), "{}", bind.reason);
         // The penalty mass exists only on the massive artery.
         let p = PenaltyMass::from_curve(&c, 1e6).unwrap();
         assert_eq!(p.mass[0], 0.0);
