@@ -210,7 +210,12 @@ fn read_table(file: &Path) -> Vec<HashMap<String, String>> {
 }
 
 fn assert_outputs(out: &Path, rows: usize) -> Vec<HashMap<String, String>> {
-    for png in ["diameter.png", "pressure.png", "outlet_flow.png"] {
+    for png in [
+        "diameter.png",
+        "pressure.png",
+        "outlet_flow.png",
+        "mid_velocity.png",
+    ] {
         let bytes = std::fs::read(out.join(png)).unwrap_or_else(|e| panic!("{png}: {e}"));
         assert!(bytes.len() > 1000, "{png}: {} bytes", bytes.len());
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png} is a PNG");

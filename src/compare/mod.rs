@@ -37,6 +37,7 @@ pub const MD_FILE: &str = "comparison.md";
 pub const DIAMETER_PNG: &str = "diameter.png";
 pub const PRESSURE_PNG: &str = "pressure.png";
 pub const OUTLET_FLOW_PNG: &str = "outlet_flow.png";
+pub const MID_VELOCITY_PNG: &str = "mid_velocity.png";
 
 /// One compared run and where it came from (a sentence for the inputs list).
 pub struct Treatment {
@@ -69,11 +70,13 @@ pub fn build(treatments: &[Treatment]) -> Result<Vec<(&'static str, Vec<u8>)>, C
     Ok(files)
 }
 
-/// The three overlay plots over each run's whole time span.
+/// The overlay plots over each run's whole time span: the three, plus the mid-section
+/// velocity (the left panel of the paper's Fig. 8).
 fn overlay_plots(treatments: &[Treatment]) -> Result<Vec<(&'static str, Plot)>, CompareError> {
     let mut diameter = Vec::new();
     let mut pressure = Vec::new();
     let mut flow = Vec::new();
+    let mut mid = Vec::new();
     for (k, tr) in treatments.iter().enumerate() {
         let s = &tr.folder.series;
         let t = s.required("t")?;
@@ -94,6 +97,7 @@ fn overlay_plots(treatments: &[Treatment]) -> Result<Vec<(&'static str, Plot)>, 
         pressure.push(line(label.clone(), curve("p_transmural")?, false));
         pressure.push(line(format!("{label} target"), curve("p_target")?, true));
         flow.push(line(label.clone(), curve("q_dw")?, false));
+        mid.push(line(label.clone(), curve("v_mid")?, false));
     }
     let plot = |title: &str, y: &str, lines| Plot {
         title: title.into(),
@@ -117,6 +121,14 @@ fn overlay_plots(treatments: &[Treatment]) -> Result<Vec<(&'static str, Plot)>, 
         (
             OUTLET_FLOW_PNG,
             plot("Outlet flow q_dw", "q_dw (cm²/s)", flow),
+        ),
+        (
+            MID_VELOCITY_PNG,
+            plot(
+                "Velocity at the middle of the mid-section (negative: downstream)",
+                "v_mid (cm/s)",
+                mid,
+            ),
         ),
     ])
 }

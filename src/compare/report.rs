@@ -199,8 +199,8 @@ pub fn markdown(rows: &[Metrics], inputs: &[String]) -> String {
         "Written by `ibvessel compare` (ibvessel {}). Each row is one run; the cycle figures \
          cover its last full cycle (columns `cycle_start_s`–`cycle_end_s`). Pressures in mmHg, \
          flows per unit depth in cm²/s, velocities in cm/s. The same table with full precision \
-         is `comparison.csv`; the plots are `diameter.png`, `pressure.png` and \
-         `outlet_flow.png`.\n",
+         is `comparison.csv`; the plots are `diameter.png`, `pressure.png`, \
+         `outlet_flow.png` and `mid_velocity.png`.\n",
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(
