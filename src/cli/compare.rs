@@ -202,10 +202,24 @@ fn display(p: &Path) -> String {
     p.display().to_string()
 }
 
-/// Two runs of the same scene would share a legend entry: later ones get their folder added.
+/// Runs of the same scene (a sweep's variants) would share a legend entry: every run of a
+/// repeated scene name gets its folder's name added (a sweep names them `key=value`), and the
+/// whole path if even that repeats.
 fn distinct_labels(treatments: &mut [Treatment]) {
+    let mut count = std::collections::HashMap::new();
+    for t in treatments.iter() {
+        *count.entry(t.folder.label.clone()).or_insert(0) += 1;
+    }
     let mut seen = HashSet::new();
     for t in treatments.iter_mut() {
+        if count[&t.folder.label] > 1 {
+            let leaf = t
+                .folder
+                .dir
+                .file_name()
+                .map_or_else(|| display(&t.folder.dir), |n| n.to_string_lossy().into_owned());
+            t.folder.label = format!("{} ({leaf})", t.folder.label);
+        }
         if !seen.insert(t.folder.label.clone()) {
             t.folder.label = format!("{} ({})", t.folder.label, t.folder.dir.display());
             seen.insert(t.folder.label.clone());
