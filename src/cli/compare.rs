@@ -213,11 +213,10 @@ fn distinct_labels(treatments: &mut [Treatment]) {
     let mut seen = HashSet::new();
     for t in treatments.iter_mut() {
         if count[&t.folder.label] > 1 {
-            let leaf = t
-                .folder
-                .dir
-                .file_name()
-                .map_or_else(|| display(&t.folder.dir), |n| n.to_string_lossy().into_owned());
+            let leaf = t.folder.dir.file_name().map_or_else(
+                || display(&t.folder.dir),
+                |n| n.to_string_lossy().into_owned(),
+            );
             t.folder.label = format!("{} ({leaf})", t.folder.label);
         }
         if !seen.insert(t.folder.label.clone()) {

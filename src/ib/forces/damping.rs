@@ -32,7 +32,9 @@ impl LagrangianForce for WallDamping {
         let c = max_of(&self.c_r);
         Some(DtLimit {
             dt: damping_dt(c, ctx),
-            reason: format!("wall damping c_r = {c:.3e} dyn·s/cm³ (explicit): dt < m_f/c_r, measured"),
+            reason: format!(
+                "wall damping c_r = {c:.3e} dyn·s/cm³ (explicit): dt < m_f/c_r, measured"
+            ),
         })
     }
 }
