@@ -4,18 +4,18 @@
 //! pressure, optional backflow stabilisation, and the vessel diagnostics — the same
 //! `VESSEL_COLUMNS` as the periodic box plus per-outlet columns.
 
-use super::vessel::{lumen_area, VesselRow};
+use super::vessel::{lumen_area, mid_crossings, VesselRow};
 use crate::boundary::womersley_inlet::gauss_legendre;
 use crate::boundary::{backflow_pressure, Waveform, WomersleyInlet};
 use crate::diagnostics::cycle::VesselSample;
-use crate::diagnostics::probes::{crossing_x, mean_pressure, mean_pressure_union, v_at};
+use crate::diagnostics::probes::{mean_pressure, mean_pressure_union, v_at};
 use crate::fluid::FluidSolver;
 use crate::grid::{BoundaryConditions, Grid};
 use crate::model::Model;
 use crate::open_boundary::{OpenBoundary, ResolvedOutlet};
 use crate::scene::{OpenInletProfile, OutletKind};
 use crate::units::dyn_to_mmhg;
-use crate::vessel::{SegmentKind, Vessel};
+use crate::vessel::Vessel;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::ops::Range;
@@ -316,19 +316,7 @@ impl OpenDriver {
         let r = &self.vessel.regions;
         let (up_c, dw_c) = (r.up.rect.center(), r.dw.rect.center());
         let y_mid = r.mid.y;
-        let artery = |w: usize| {
-            let curve = if w == 0 {
-                &self.vessel.walls.left
-            } else {
-                &self.vessel.walls.right
-            };
-            curve
-                .ranges_of(SegmentKind::Artery)
-                .next()
-                .unwrap_or(0..curve.len())
-        };
-        let xl = crossing_x(walls[0], artery(0), y_mid).unwrap_or(f64::NAN);
-        let xr = crossing_x(walls[1], artery(1), y_mid).unwrap_or(f64::NAN);
+        let [xl, xr] = mid_crossings(&self.vessel, walls);
         let transmural =
             mean_pressure(g, &fluid.p, &r.probe_in) - mean_pressure_union(g, &fluid.p, &r.probe_ex);
         let q_up = -self
@@ -395,14 +383,7 @@ impl OpenDriver {
             }
         }
         extra.push(format!("{q_exterior:.6e}"));
-        self.samples.push(VesselSample {
-            t,
-            diameter: row.diameter,
-            p_transmural: row.p_transmural,
-            p_target: row.p_target,
-            v_up: row.v_up,
-            v_up_target: row.v_up_target,
-        });
+        self.samples.push(row.cycle_sample(t));
         (row, extra.join(","))
     }
 }

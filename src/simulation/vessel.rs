@@ -47,6 +47,18 @@ pub struct VesselRow {
 }
 
 impl VesselRow {
+    /// The part of the row the last-cycle statistics keep.
+    pub fn cycle_sample(&self, t: f64) -> VesselSample {
+        VesselSample {
+            t,
+            diameter: self.diameter,
+            p_transmural: self.p_transmural,
+            p_target: self.p_target,
+            v_up: self.v_up,
+            v_up_target: self.v_up_target,
+        }
+    }
+
     pub fn csv(&self) -> String {
         format!(
             "{:.9e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e}",
@@ -91,6 +103,20 @@ pub fn lumen_area(points: &[[f64; 2]], y_lo: f64, y_hi: f64) -> f64 {
     }
 }
 
+/// x of the left and right walls' arterial segments where they cross the mid cross-section
+/// (NaN where a wall does not cross it).
+pub fn mid_crossings(vessel: &Vessel, walls: [&[[f64; 2]]; 2]) -> [f64; 2] {
+    let y_mid = vessel.regions.mid.y;
+    let geometry = [&vessel.walls.left, &vessel.walls.right];
+    std::array::from_fn(|w| {
+        let artery = geometry[w]
+            .ranges_of(SegmentKind::Artery)
+            .next()
+            .unwrap_or(0..geometry[w].len());
+        crossing_x(walls[w], artery, y_mid).unwrap_or(f64::NAN)
+    })
+}
+
 /// Runtime state of the driving regions, feedback and vessel probes.
 pub struct VesselDriver {
     pub vessel: Vessel,
@@ -104,7 +130,6 @@ pub struct VesselDriver {
     dt: f64,
     inlet: Option<Waveform>,
     pressure: Option<Waveform>,
-    womersley: Option<Womersley>,
     density: f64,
     /// Index of the left and right wall curves among the IB structures.
     pub wall_index: [usize; 2],
@@ -207,7 +232,6 @@ impl VesselDriver {
             dt: model.dt,
             inlet: model.inlet_waveform.clone(),
             pressure: model.pressure_waveform.clone(),
-            womersley,
             density,
             wall_index: [n_free, n_free + 1],
             reference_mid: [mid.x_left, mid.x_right],
@@ -266,26 +290,13 @@ impl VesselDriver {
         let r = &self.vessel.regions;
         let (up_c, dw_c) = (r.up.rect.center(), r.dw.rect.center());
         let y_mid = r.mid.y;
-        let artery = |w: usize| {
-            let curve = if w == 0 {
-                &self.vessel.walls.left
-            } else {
-                &self.vessel.walls.right
-            };
-            curve
-                .ranges_of(SegmentKind::Artery)
-                .next()
-                .unwrap_or(0..curve.len())
-        };
-        let xl = crossing_x(walls[0], artery(0), y_mid).unwrap_or(f64::NAN);
-        let xr = crossing_x(walls[1], artery(1), y_mid).unwrap_or(f64::NAN);
+        let [xl, xr] = mid_crossings(&self.vessel, walls);
         let desired_v = |region: usize, x: f64, y: f64| {
             self.regions
                 .get(region)
                 .map_or(0.0, |d| d.desired.at(x, y, t)[1])
         };
         let p_target = self.pressure.as_ref().map_or(0.0, |p| p.value(t));
-        let _ = &self.womersley;
         let row = VesselRow {
             diameter: xr - xl,
             p_transmural: dyn_to_mmhg(self.transmural(fluid)),
@@ -313,14 +324,7 @@ impl VesselDriver {
             lumen_area: lumen_area(walls[1], dw_c[1], up_c[1])
                 - lumen_area(walls[0], dw_c[1], up_c[1]),
         };
-        self.samples.push(VesselSample {
-            t,
-            diameter: row.diameter,
-            p_transmural: row.p_transmural,
-            p_target: row.p_target,
-            v_up: row.v_up,
-            v_up_target: row.v_up_target,
-        });
+        self.samples.push(row.cycle_sample(t));
         row
     }
 }
