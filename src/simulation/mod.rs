@@ -497,6 +497,21 @@ fn build_ib(model: &Model, fluid: &FluidSolver) -> Result<Option<IbSystem>, RunE
     .map_err(|e| RunError::Failed(e.to_string()))
 }
 
+/// The immersed curves as the VTK writer takes them (a curve closed through the periodic
+/// wrap is written open: its closing link would cross the domain).
+pub(crate) fn curve_data(ib: &IbSystem) -> Vec<crate::output::curves::CurveData<'_>> {
+    ib.structures
+        .iter()
+        .map(|s| crate::output::curves::CurveData {
+            name: &s.curve.name,
+            points: &s.curve.x,
+            reference: &s.curve.z,
+            force: s.last_force(),
+            closed: s.curve.closed && s.curve.wrap_shift == [0.0, 0.0],
+        })
+        .collect()
+}
+
 /// Writes the immersed curves (points, lines, force density, and any `extra` point scalars
 /// spanning all curves, e.g. the wall shear stress) as one `.vtp` per snapshot.
 fn write_walls(
@@ -507,17 +522,7 @@ fn write_walls(
     extra: Option<&[(&'static str, Vec<f64>)]>,
 ) -> Result<(), RunError> {
     let name = format!("walls_{:06}.vtp", pvd.len());
-    let curves: Vec<crate::output::curves::CurveData> = ib
-        .structures
-        .iter()
-        .map(|s| crate::output::curves::CurveData {
-            name: &s.curve.name,
-            points: &s.curve.x,
-            reference: &s.curve.z,
-            force: s.last_force(),
-            closed: s.curve.closed && s.curve.wrap_shift == [0.0, 0.0],
-        })
-        .collect();
+    let curves = curve_data(ib);
     let scalars: Vec<(&str, &[f64])> = extra
         .unwrap_or_default()
         .iter()

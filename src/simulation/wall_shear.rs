@@ -8,7 +8,7 @@ use crate::diagnostics::wss_cycle::{CycleWindow, ShearCycle};
 use crate::fluid::FluidSolver;
 use crate::ib::IbSystem;
 use crate::model::Model;
-use crate::output::curves::{write_curves_with, CurveData};
+use crate::output::curves::write_curves_with;
 use crate::vessel::SegmentKind;
 use serde_json::json;
 
@@ -158,17 +158,7 @@ impl WallShearRun {
                 ("wss_cycle_max", finite_or_zero(&w.primary.max)),
             ]
         });
-        let curves: Vec<CurveData> = ib
-            .structures
-            .iter()
-            .map(|s| CurveData {
-                name: &s.curve.name,
-                points: &s.curve.x,
-                reference: &s.curve.z,
-                force: s.last_force(),
-                closed: s.curve.closed && s.curve.wrap_shift == [0.0, 0.0],
-            })
-            .collect();
+        let curves = super::curve_data(ib);
         let scalars: Vec<(&str, &[f64])> = arrays.iter().map(|(n, v)| (*n, v.as_slice())).collect();
         write_curves_with(&out.join("walls_cycle.vtp"), &curves, &scalars)?;
 
