@@ -204,6 +204,30 @@ pub fn build_walls(spec: &VesselSpec, ds: f64) -> Result<VesselWalls, VesselErro
     })
 }
 
+/// The wall x(y) of `side` as a curve σ ∈ [0, 1] ↦ point, from y = a to y = b.
+fn wall_graph(spec: &VesselSpec, side: Side, a: f64, b: f64) -> impl Fn(f64) -> [f64; 2] + '_ {
+    move |s: f64| {
+        let y = a + (b - a) * s;
+        [spec.wall_x(side, y), y]
+    }
+}
+
+impl WallCurve {
+    /// A wall with no points yet, named after its side.
+    fn empty(side: Side, closed_periodic_y: Option<f64>) -> Self {
+        WallCurve {
+            name: match side {
+                Side::Left => "left".into(),
+                Side::Right => "right".into(),
+            },
+            points: Vec::new(),
+            segment_of_point: Vec::new(),
+            segments: Vec::new(),
+            closed_periodic_y,
+        }
+    }
+}
+
 /// The open layout: one open curve from y = L − ds/2 down to y = ds/2 — upper anchor, artery,
 /// lower anchor. The end points stay half a spacing inside the domain so that no point sits on
 /// a side; their kernel stencils are folded at the side (src/ib/transfer.rs), and the stiff
@@ -212,28 +236,14 @@ fn build_open_side(spec: &VesselSpec, side: Side, ds: f64) -> WallCurve {
     let top = spec.artery_top_y;
     let bottom = spec.artery_bottom_y;
     let l = spec.domain_length;
-    let graph = |a: f64, b: f64| {
-        move |s: f64| {
-            let y = a + (b - a) * s;
-            [spec.wall_x(side, y), y]
-        }
-    };
+    let graph = |a, b| wall_graph(spec, side, a, b);
     let end = 0.5 * ds;
     let anchor_top = resample(graph(l - end, top), ds);
     let artery = resample(graph(top, bottom), ds);
     // `resample` leaves out the end point: the lower anchor adds it at y = ds/2.
     let mut anchor_bottom = resample(graph(bottom, end), ds);
     anchor_bottom.push([spec.wall_x(side, end), end]);
-    let mut curve = WallCurve {
-        name: match side {
-            Side::Left => "left".into(),
-            Side::Right => "right".into(),
-        },
-        points: Vec::new(),
-        segment_of_point: Vec::new(),
-        segments: Vec::new(),
-        closed_periodic_y: None,
-    };
+    let mut curve = WallCurve::empty(side, None);
     curve.push_segment(SegmentKind::Anchor, anchor_top);
     curve.push_segment(SegmentKind::Artery, artery);
     curve.push_segment(SegmentKind::Anchor, anchor_bottom);
@@ -246,13 +256,7 @@ fn build_side(spec: &VesselSpec, side: Side, ds: f64) -> WallCurve {
     let top = spec.artery_top_y;
     let bottom = spec.artery_bottom_y;
     let lb = spec.bridge_length;
-    // A graph x(y) sampled from y = a down to y = b.
-    let graph = |a: f64, b: f64| {
-        move |s: f64| {
-            let y = a + (b - a) * s;
-            [spec.wall_x(side, y), y]
-        }
-    };
+    let graph = |a, b| wall_graph(spec, side, a, b);
     let bridge_top = resample(graph(top + lb, top), ds);
     let artery = resample(graph(top, bottom), ds);
     let bridge_bottom = resample(graph(bottom, bottom - lb), ds);
@@ -273,16 +277,7 @@ fn build_side(spec: &VesselSpec, side: Side, ds: f64) -> WallCurve {
         .into_iter()
         .map(|p| [p[0], p[1] + period])
         .collect();
-    let mut curve = WallCurve {
-        name: match side {
-            Side::Left => "left".into(),
-            Side::Right => "right".into(),
-        },
-        points: Vec::new(),
-        segment_of_point: Vec::new(),
-        segments: Vec::new(),
-        closed_periodic_y: Some(period),
-    };
+    let mut curve = WallCurve::empty(side, Some(period));
     curve.push_segment(SegmentKind::Reservoir, res_top);
     curve.push_segment(SegmentKind::Bridge, bridge_top);
     curve.push_segment(SegmentKind::Artery, artery);
