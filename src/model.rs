@@ -718,18 +718,20 @@ fn structure_effects(scene: &Scene, grid: &Grid, s: &crate::structures::Structur
         // |F|/(m_f ω) with ω = √(k/m_f) = 2/dt_limit: that bounds the speed the initial strain
         // can drive. Dissipative and limit-free forces add nothing.
         let fluid_mass = scene.fluid.density * kernel.support() as f64 * grid.h();
+        let forces = build_forces(curve);
         let rest = vec![[0.0; 2]; curve.len()];
-        let initial_speed = build_forces(curve)
+        let mut force = vec![[0.0; 2]; curve.len()];
+        let initial_speed = forces
             .iter()
             .filter_map(|f| {
                 let limit = f.dt_limit(&ctx)?;
-                let mut force = vec![[0.0; 2]; curve.len()];
+                force.fill([0.0; 2]);
                 f.accumulate(curve, &curve.x, &rest, &mut force);
                 let peak = force.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
                 Some(peak * limit.dt / (2.0 * fluid_mass))
             })
             .fold(0.0, f64::max);
-        for f in build_forces(curve) {
+        for f in &forces {
             out.push(Effect::Structure(StructureEffect {
                 structure: curve.name.clone(),
                 force: f.name().to_string(),
