@@ -1,28 +1,10 @@
 //! The `ibvessel` binary as a user meets it: exit codes, located error messages, overrides,
 //! the effect list of `check`, `--help`, and no output left behind by bad input.
 
+mod common;
+use common::*;
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn ibvessel(args: &[&str]) -> Output {
-    ibvessel_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
-}
-
-fn ibvessel_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ibvessel"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Names in the `  - NAME: description` lines of `check`.
 fn effect_names(check_output: &str) -> Vec<String> {

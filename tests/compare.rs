@@ -2,10 +2,12 @@
 //! values), the files and their formats, one end-to-end run of two short real scenes, and bad
 //! input (exit 2, nothing written).
 
+mod common;
+use common::*;
+
 use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use ibvessel::compare::table::{DtLimit, RunFolder};
 use ibvessel::compare::{self, Treatment};
@@ -173,22 +175,6 @@ fn a_run_shorter_than_a_period_is_flagged() {
     )
     .unwrap();
     assert!(md.contains("shorter than one period"), "{md}");
-}
-
-fn ibvessel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ibvessel"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
-
-fn path(p: &Path) -> &str {
-    p.to_str().expect("UTF-8 temporary path")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// `comparison.csv` as rows of column → value (no field of these tests is quoted).

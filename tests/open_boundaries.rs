@@ -4,6 +4,7 @@
 //! release and can fail.
 
 use ibvessel::boundary::{backflow_pressure, Waveform, Windkessel, WomersleyInlet};
+use ibvessel::compare::series::Series;
 use ibvessel::fluid::{ConvectionScheme, FluidParams, FluidSolver, SolverParams, ViscousTreatment};
 use ibvessel::grid::{BoundaryConditions, FaceBc, Grid, SideBc, StaggeredVelocity};
 use ibvessel::model::Model;
@@ -187,38 +188,9 @@ fn channel_downstream_of_the_womersley_inlet_stays_womersley() {
     );
 }
 
-struct Series {
-    cols: Vec<String>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Series {
-    fn read(path: &Path) -> Series {
-        let text = std::fs::read_to_string(path).expect("series.csv");
-        let mut lines = text.lines();
-        let cols = lines
-            .next()
-            .unwrap()
-            .split(',')
-            .map(str::to_string)
-            .collect();
-        let rows = lines
-            .map(|l| {
-                l.split(',')
-                    .map(|v| v.parse().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect();
-        Series { cols, rows }
-    }
-    fn col(&self, name: &str) -> Vec<f64> {
-        let k = self
-            .cols
-            .iter()
-            .position(|c| c == name)
-            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.cols));
-        self.rows.iter().map(|r| r[k]).collect()
-    }
+/// A column of the run's `series.csv` (read by the library's reader, by header name).
+fn col(s: &Series, name: &str) -> Vec<f64> {
+    s.required(name).expect("column in series.csv").to_vec()
 }
 
 fn trapezoid(t: &[f64], q: &[f64]) -> f64 {
@@ -248,14 +220,14 @@ fn open_vessel_mass_balance_and_columns() {
         quiet: true,
     };
     run(&model, &opts, &mut NoProgress).expect("stable");
-    let s = Series::read(&dir.path().join("series.csv"));
-    let t = s.col("t");
-    let (q_up, q_dw, q_ext) = (s.col("q_up"), s.col("q_dw"), s.col("q_exterior"));
-    let area = s.col("lumen_area");
+    let s = Series::read(&dir.path().join("series.csv")).expect("series.csv");
+    let t = col(&s, "t");
+    let (q_up, q_dw, q_ext) = (col(&s, "q_up"), col(&s, "q_dw"), col(&s, "q_exterior"));
+    let area = col(&s, "lumen_area");
     // The per-outlet columns exist and agree with the vessel columns.
-    let q_out = s.col("q_out_distal");
-    let pd = s.col("pd_out_distal");
-    let p_out = s.col("p_out_distal");
+    let q_out = col(&s, "q_out_distal");
+    let pd = col(&s, "pd_out_distal");
+    let p_out = col(&s, "p_out_distal");
     assert!(q_out.iter().zip(&q_dw).all(|(a, b)| a == b));
     assert!(pd
         .iter()
@@ -274,7 +246,7 @@ fn open_vessel_mass_balance_and_columns() {
     // measured 0.020 cm²/s per mmHg of transmural pressure (docs/boundaries.md).
     let net = trapezoid(&t, &q_up) - trapezoid(&t, &q_dw);
     let d_area = area[area.len() - 1] - area[0];
-    let p_mean = trapezoid(&t, &s.col("p_transmural")) / (t[t.len() - 1] - t[0]);
+    let p_mean = trapezoid(&t, &col(&s, "p_transmural")) / (t[t.len() - 1] - t[0]);
     let leak = net - d_area;
     let duration = t[t.len() - 1] - t[0];
     let leak_rate = leak / duration / p_mean;

@@ -1,6 +1,9 @@
 //! `ibvessel sweep`: the table, unstable variants, bad input leaving nothing behind, and the
 //! Slurm workflow (the script run by hand with `SLURM_ARRAY_TASK_ID`, then `--collect`).
 
+mod common;
+use common::*;
+
 use std::collections::HashMap;
 use std::path::Path;
 use std::process::{Command, Output};
@@ -8,22 +11,6 @@ use std::process::{Command, Output};
 const SCENE: &str = "cases/flows/poiseuille_body_force.toml";
 /// 10 steps of a 16 × 4 channel.
 const SHORT: [&str; 4] = ["--set", "time.end=0.5", "--set", "output.fields=false"];
-
-fn ibvessel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ibvessel"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn path(p: &Path) -> &str {
-    p.to_str().expect("UTF-8 temporary path")
-}
 
 /// A CSV file as a header and rows of fields (RFC 4180 quoting).
 fn read_csv(file: &Path) -> (Vec<String>, Vec<Vec<String>>) {

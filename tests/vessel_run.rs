@@ -3,43 +3,15 @@
 //! regions changes as the measured fluxes say (mass balance), and the diameter follows the
 //! transmural pressure. Runs in ≈ 15 s in release.
 
+use ibvessel::compare::series::Series;
 use ibvessel::model::Model;
 use ibvessel::scene::load_scene;
 use ibvessel::simulation::{run, NoProgress, RunOptions};
 use std::path::Path;
 
-struct Series {
-    cols: Vec<String>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Series {
-    fn read(path: &Path) -> Series {
-        let text = std::fs::read_to_string(path).expect("series.csv");
-        let mut lines = text.lines();
-        let cols = lines
-            .next()
-            .expect("header")
-            .split(',')
-            .map(str::to_string)
-            .collect();
-        let rows = lines
-            .map(|l| {
-                l.split(',')
-                    .map(|v| v.parse::<f64>().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect();
-        Series { cols, rows }
-    }
-    fn col(&self, name: &str) -> Vec<f64> {
-        let k = self
-            .cols
-            .iter()
-            .position(|c| c == name)
-            .unwrap_or_else(|| panic!("no column {name}"));
-        self.rows.iter().map(|r| r[k]).collect()
-    }
+/// A column of the run's `series.csv` (read by the library's reader, by header name).
+fn col(s: &Series, name: &str) -> Vec<f64> {
+    s.required(name).expect("column in series.csv").to_vec()
 }
 
 fn correlation(a: &[f64], b: &[f64]) -> f64 {
@@ -70,12 +42,12 @@ fn normal_artery_short_run() {
     };
     let report = run(&model, &opts, &mut NoProgress).expect("the run stays stable");
     assert!(report.steps >= 3000);
-    let s = Series::read(&dir.path().join("series.csv"));
-    let t = s.col("t");
-    let d = s.col("diameter");
-    let p = s.col("p_transmural");
-    let area = s.col("lumen_area");
-    let (q_up, q_dw) = (s.col("q_up"), s.col("q_dw"));
+    let s = Series::read(&dir.path().join("series.csv")).expect("series.csv");
+    let t = col(&s, "t");
+    let d = col(&s, "diameter");
+    let p = col(&s, "p_transmural");
+    let area = col(&s, "lumen_area");
+    let (q_up, q_dw) = (col(&s, "q_up"), col(&s, "q_dw"));
 
     // 1. Stable: every diagnostic finite, the pressure within a physiological range.
     for name in [
@@ -87,7 +59,7 @@ fn normal_artery_short_run() {
         "v_mid",
     ] {
         assert!(
-            s.col(name).iter().all(|v| v.is_finite()),
+            col(&s, name).iter().all(|v| v.is_finite()),
             "{name} not finite"
         );
     }
