@@ -91,7 +91,17 @@ pub fn resolve(
     })?;
     let exterior = scene.exterior.clone().unwrap_or_default();
     let ranges: Vec<Option<(f64, f64)>> = scene.outlets.iter().map(|o| o.from.zip(o.to)).collect();
-    let faces = open_faces(spec, grid.x0, grid.hx, grid.nx, &ranges, exterior.gap_cells)?;
+    let kernel = scene.ib.clone().unwrap_or_default().kernel.kernel();
+    let reach_cells = 0.5 * kernel.support() as f64;
+    let faces = open_faces(
+        spec,
+        grid.x0,
+        grid.hx,
+        grid.nx,
+        &ranges,
+        exterior.gap_cells,
+        reach_cells,
+    )?;
     let load = |key: String, name: &str, factor: f64| {
         crate::waveforms::load(name, origin)
             .map(|w| w.scaled(factor))

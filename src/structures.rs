@@ -105,6 +105,7 @@ fn structure_curve(s: &StructureSpec, h: f64) -> Result<Curve, String> {
         stretching: s.tension,
         rest_ratio: s.rest_ratio,
         mass: s.mass,
+        tethered: s.tethered,
     }))
 }
 
@@ -147,10 +148,17 @@ pub fn segment_coefficients(kind: SegmentKind, wall: &WallSpec) -> SegmentCoeffi
             stretching: wall.tension,
             rest_ratio: 1.0,
             mass: wall.mass,
+            tethered: false,
         },
-        SegmentKind::Bridge | SegmentKind::Anchor => SegmentCoefficients {
+        SegmentKind::Bridge => SegmentCoefficients {
             target: wall.bridge_stiffness,
             bending: wall.bending,
+            ..Default::default()
+        },
+        SegmentKind::Anchor => SegmentCoefficients {
+            target: wall.bridge_stiffness,
+            bending: wall.bending,
+            tethered: wall.tethered_anchors,
             ..Default::default()
         },
         SegmentKind::Reservoir => SegmentCoefficients {

@@ -114,12 +114,10 @@ fn womersley_inlet_faces_carry_the_waveforms_flow_at_every_time() {
 }
 
 /// A rigid channel |x| ≤ 1 with the Womersley inlet at the top and a pressure outlet at the
-/// bottom, started from the Womersley profile at t = 0: the flow downstream stays Womersley.
-/// Stokes flow: the exact solution is fully developed, so convection vanishes identically
-/// (with the upwind or centred scheme switched on this channel blew up within 100 steps at
-/// dt = 5e-4 — an open question noted in docs/boundaries.md).
-#[test]
-fn channel_downstream_of_the_womersley_inlet_stays_womersley() {
+/// bottom, started from the Womersley profile at t = 0: the relative L2 error of v at
+/// mid-channel over a cycle. The exact solution is fully developed, so convection vanishes
+/// identically and every scheme must keep it.
+fn womersley_channel_error(convection: Option<ConvectionScheme>) -> f64 {
     let (r, rho, mu) = (1.0, 1.05, 0.25);
     let (nx, ny) = (32, 64);
     let h = 2.0 * r / nx as f64;
@@ -153,7 +151,7 @@ fn channel_downstream_of_the_womersley_inlet_stays_womersley() {
     let params = FluidParams {
         density: rho,
         viscosity: mu,
-        convection: None,
+        convection,
         viscous: ViscousTreatment::CrankNicolson,
     };
     let mut fluid =
@@ -180,12 +178,28 @@ fn channel_downstream_of_the_womersley_inlet_stays_womersley() {
             den += exact * exact;
         }
     }
-    let rel = (num / den).sqrt();
-    // Measured 7.1e-4 (h = 1/16, α₁ = 5.0, Stokes layer 4.5 h, dt = 5e-4): bound ×2.8.
-    assert!(
-        rel < 2e-3,
-        "relative L2 error at mid-channel over a cycle: {rel:.3e}"
-    );
+    (num / den).sqrt()
+}
+
+/// With convection on, the inflow through the inlet once carried the tangential *ghost* value
+/// (a mirror image of the first row) and this channel blew up within 70 steps at CFL 0.5; the
+/// flux through a prescribed side now carries the side's own value (src/fluid/convection.rs).
+#[test]
+fn channel_downstream_of_the_womersley_inlet_stays_womersley() {
+    for convection in [
+        None,
+        Some(ConvectionScheme::Upwind),
+        Some(ConvectionScheme::Centered),
+    ] {
+        let rel = womersley_channel_error(convection);
+        eprintln!("{convection:?}: relative L2 error at mid-channel {rel:.3e}");
+        // Measured 7.1e-4 (Stokes), 6.2e-4 (upwind, centred) at h = 1/16, α₁ = 5.0 (Stokes
+        // layer 4.5 h), dt = 5e-4: bound ×2.8.
+        assert!(
+            rel < 2e-3,
+            "{convection:?}: relative L2 error at mid-channel over a cycle: {rel:.3e}"
+        );
+    }
 }
 
 /// A column of the run's `series.csv` (read by the library's reader, by header name).
@@ -243,7 +257,7 @@ fn open_vessel_mass_balance_and_columns() {
     }
     // (2) The lumen: ∫(q_up − q_dw) dt against its area change (= ∫ q_exterior dt). The
     // difference is the flow through the immersed wall (leakage at h = 1/8, ds = h/2),
-    // measured 0.020 cm²/s per mmHg of transmural pressure (docs/boundaries.md).
+    // measured 0.010 cm²/s per mmHg of transmural pressure (docs/boundaries.md).
     let net = trapezoid(&t, &q_up) - trapezoid(&t, &q_dw);
     let d_area = area[area.len() - 1] - area[0];
     let p_mean = trapezoid(&t, &col(&s, "p_transmural")) / (t[t.len() - 1] - t[0]);
@@ -256,6 +270,70 @@ fn open_vessel_mass_balance_and_columns() {
         leak > 0.0 && leak_rate < 0.05,
         "∫(q_up − q_dw) = {net:.4}, ΔA = {d_area:.4}, leak {leak:.4} cm² ({leak_rate:.3} cm²/s/mmHg)"
     );
+}
+
+/// The wall points at the end of a run (`walls_cycle.vtp`), both curves, in file order.
+fn final_wall_points(dir: &Path) -> Vec<[f64; 2]> {
+    use vtkio::model::{DataSet, Piece};
+    let vtk = vtkio::Vtk::import(dir.join("walls_cycle.vtp")).expect("walls_cycle.vtp loads");
+    let DataSet::PolyData { pieces, .. } = vtk.data else {
+        panic!("walls_cycle.vtp is not poly data")
+    };
+    let Some(Piece::Inline(piece)) = pieces.into_iter().next() else {
+        panic!("walls_cycle.vtp has no inline piece")
+    };
+    let xyz: Vec<f64> = piece.points.cast_into().expect("float points");
+    xyz.chunks(3).map(|p| [p[0], p[1]]).collect()
+}
+
+/// Largest |x_{k−1} − 2x_k + x_{k+1}| over the first `n` points of the left wall (the upper
+/// anchor, at the inlet side): a saw-tooth between neighbouring points shows here.
+fn anchor_saw_tooth(points: &[[f64; 2]], n: usize) -> f64 {
+    (1..n)
+        .map(|k| (points[k - 1][0] - 2.0 * points[k][0] + points[k + 1][0]).abs())
+        .fold(0.0, f64::max)
+}
+
+fn open_run(extra: &[&str]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let mut sets: Vec<String> = [
+        "domain.cells=[32,96]",
+        "time.dt=1e-4",
+        "time.cycles=0.3",
+        "output.fields=false",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    sets.extend(extra.iter().map(|s| s.to_string()));
+    let loaded = load_scene(Path::new("cases/open_pressure.toml"), &sets).unwrap();
+    let model = Model::from_scene(&loaded).unwrap();
+    let opts = RunOptions {
+        out_dir: dir.path().to_path_buf(),
+        quiet: true,
+    };
+    run(&model, &opts, &mut NoProgress).expect("stable");
+    dir
+}
+
+/// The open vessel's anchors end half a spacing from the inlet side, where their stencils are
+/// clamped. Moving with their stencils, the end points drift apart along a mode the kernel
+/// cannot see (a saw-tooth that grew every systole until point 0 left the domain in the third
+/// cycle); tethered to their reference positions (the default) they stay smooth.
+#[test]
+fn tethered_anchors_do_not_grow_a_saw_tooth() {
+    let tethered = anchor_saw_tooth(&final_wall_points(open_run(&[]).path()), 6);
+    let moving = anchor_saw_tooth(
+        &final_wall_points(open_run(&["wall.tethered_anchors=false"]).path()),
+        6,
+    );
+    eprintln!("anchor saw-tooth after 0.3 s: tethered {tethered:.2e} cm, moving {moving:.2e} cm");
+    // Measured 1e-4 (tethered) and 1.9e-2 (moving) cm; h = 0.125 cm.
+    assert!(
+        tethered < 2e-3,
+        "tethered anchors: saw-tooth {tethered:e} cm"
+    );
+    assert!(moving > 5e-3, "the moving anchors no longer show the saw-tooth ({moving:e} cm): is the test still telling?");
 }
 
 /// Reversed outlet flow: a channel whose downstream (south) outlet sits 20 dyn/cm² above the
@@ -314,6 +392,78 @@ fn backflow_stabilisation_changes_a_reversed_outlet() {
     assert!(
         peak_on <= 1.05 * e_on + 1e-9 * e_off,
         "the stabilised inflow overshoots"
+    );
+}
+
+/// A plane jet (|x| < 0.25 cm, 50 cm/s, Re = U d/ν = 5000) entering a 2 × 4 cm box through
+/// the top and leaving through a do-nothing outlet at the bottom, with the centred
+/// (non-dissipative) convection: the jet's vortices cross the outlet with reversed flow. Returns
+/// the step, time and row (v faces from the outlet) where |u| first exceeded 20 U, or the
+/// largest reversed outlet velocity when it ran `steps` steps.
+fn jet_through_outlet(beta: Option<f64>, steps: usize) -> Result<f64, (usize, f64, usize)> {
+    let (nx, ny, u_in, mu) = (32, 64, 50.0, 0.005);
+    let grid = Grid::new([-1.0, 1.0], [0.0, 4.0], [nx, ny], [false, false]);
+    let h = 2.0 / nx as f64;
+    let mut bc = BoundaryConditions::all_walls(nx, ny);
+    bc.south = SideBc::uniform(FaceBc::Pressure { traction: false }, nx);
+    for i in 0..nx {
+        if (-1.0 + (i as f64 + 0.5) * h).abs() < 0.25 {
+            bc.north.normal_velocity[i] = -u_in;
+        }
+    }
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: mu,
+        convection: Some(ConvectionScheme::Centered),
+        viscous: ViscousTreatment::CrankNicolson,
+    };
+    let mut fluid = FluidSolver::new(grid, bc.clone(), params, SolverParams::default()).unwrap();
+    let dt = 0.2 * h / u_in;
+    let mut reversed: f64 = 0.0;
+    for n in 0..steps {
+        if let Some(b) = beta {
+            for i in 0..nx {
+                bc.south.pressure[i] = backflow_pressure(0.0, -fluid.vel.v[[1, i + 1]], 1.0, b);
+            }
+        }
+        let ok = fluid.step(dt, None, &bc).is_ok();
+        let speed = fluid.vel.max_abs();
+        if !ok || speed.is_nan() || speed >= 20.0 * u_in {
+            let (mut worst, mut row) = (0.0f64, 0);
+            for ((j, _), x) in fluid.vel.v.indexed_iter() {
+                if x.is_nan() || x.abs() > worst {
+                    worst = x.abs();
+                    row = j;
+                }
+            }
+            return Err((n, n as f64 * dt, row.saturating_sub(1)));
+        }
+        for i in 0..nx {
+            reversed = reversed.max(fluid.vel.v[[1, i + 1]]);
+        }
+    }
+    Ok(reversed)
+}
+
+#[test]
+fn backflow_stabilisation_keeps_a_jet_through_the_outlet_stable() {
+    // 8000 steps = 2 s: the jet reaches the outlet at ≈ 0.1 s; its vortices then cross it.
+    let steps = 8000;
+    let without = jet_through_outlet(None, steps);
+    let with = jet_through_outlet(Some(0.2), steps);
+    eprintln!("without stabilisation: {without:?}; with β = 0.2: {with:?}");
+    // Measured: without, |u| passes 20 U at step 1232 (t = 0.31 s), 7 rows above the outlet;
+    // with β = 0.2 the run completes, the largest reversed outlet velocity 83 cm/s.
+    let (_, t_fail, row) = without.expect_err("the unstabilised outlet should blow up here");
+    assert!(
+        row <= 16,
+        "the blow-up should start at the outlet (within 1 cm), started at row {row}"
+    );
+    assert!(t_fail > 0.1, "blew up before the jet reached the outlet");
+    let reversed = with.expect("stable with β = 0.2");
+    assert!(
+        reversed > 10.0,
+        "the stabilised case must still see backflow: {reversed}"
     );
 }
 

@@ -9,6 +9,7 @@
 //!   the far upwind value lies beyond the ghost layer. Dissipative where the solution is rough.
 
 use super::component::{par_free_faces, ComponentFrame, Map};
+use crate::grid::SideBc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ConvectionScheme {
@@ -51,10 +52,23 @@ pub fn convection<const T: bool>(
         let ua_l = 0.5 * (aw + a0);
         let vb_t = 0.5 * (b[kb + bt - bn] + b[kb + bt]);
         let vb_b = 0.5 * (b[kb - bn] + b[kb]);
+        // Through a side where `a` is prescribed (wall, inlet) the flux carries the side's
+        // value, not the ghost's: the quadratic ghost (8g/3 − 2a₁ + a₂/3) is a mirror image,
+        // and an inflow carrying it damps the first row at three times the rate |v|/h — beyond
+        // AB2's reach once |v|Δt/h > 1/3 (a Womersley inlet at CFL 0.5 blew up in 70 steps).
+        let (side_t, side_b) = if f.periodic_tang {
+            (None, None)
+        } else {
+            let node = ii.saturating_sub(1).min(f.n_normal);
+            (
+                (jj == nt).then(|| side_value(f.tang_hi, node)).flatten(),
+                (jj == 1).then(|| side_value(f.tang_lo, node)).flatten(),
+            )
+        };
         let value = match scheme {
             ConvectionScheme::Centered => {
-                let at = 0.5 * (a0 + an);
-                let ab = 0.5 * (as_ + a0);
+                let at = side_t.unwrap_or(0.5 * (a0 + an));
+                let ab = side_b.unwrap_or(0.5 * (as_ + a0));
                 let div = (ua_r * ua_r - ua_l * ua_l) * ihn + (vb_t * at - vb_b * ab) * iht;
                 let adv = 0.5 * (ua_r * (ae - a0) + ua_l * (a0 - aw)) * ihn
                     + 0.5 * (vb_t * (an - a0) + vb_b * (a0 - as_)) * iht;
@@ -68,13 +82,20 @@ pub fn convection<const T: bool>(
                 let s2 = (jj >= 2).then(|| a[k - 2 * st]);
                 let fx_r = ua_r * limited(Some(aw), a0, ae, e2, ua_r);
                 let fx_l = ua_l * limited(w2, aw, a0, Some(ae), ua_l);
-                let fy_t = vb_t * limited(Some(as_), a0, an, n2, vb_t);
-                let fy_b = vb_b * limited(s2, as_, a0, Some(an), vb_b);
+                let fy_t = vb_t * side_t.unwrap_or_else(|| limited(Some(as_), a0, an, n2, vb_t));
+                let fy_b = vb_b * side_b.unwrap_or_else(|| limited(s2, as_, a0, Some(an), vb_b));
                 (fx_r - fx_l) * ihn + (fy_t - fy_b) * iht
             }
         };
         (value, 0.0)
     });
+}
+
+/// The prescribed tangential value of `side` at `node`, if it is prescribed there.
+#[inline]
+fn side_value(side: &SideBc, node: usize) -> Option<f64> {
+    side.tangential_prescribed(node)
+        .then(|| side.tangential_velocity[node])
 }
 
 /// The value transported through the interface between `q0` and `q1` by velocity `vel`:

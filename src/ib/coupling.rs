@@ -95,6 +95,12 @@ pub struct Structure {
     u_mid_new: Vec<[f64; 2]>,
     xdot: Vec<[f64; 2]>,
     force: Vec<[f64; 2]>,
+    /// Points that couple at their reference position (tethered segments), and the transfer
+    /// positions at n and n+½ with those points replaced by `Z` (empty when nothing is
+    /// tethered: the transfer then reads `X` directly).
+    tethered: Vec<usize>,
+    at_now: Vec<[f64; 2]>,
+    at_half: Vec<[f64; 2]>,
 }
 
 impl Structure {
@@ -114,6 +120,12 @@ impl Structure {
     ) -> Self {
         let n = curve.len();
         let z = vec![[0.0; 2]; n];
+        let tethered = curve.tethered_points();
+        let at = if tethered.is_empty() {
+            Vec::new()
+        } else {
+            curve.z.clone()
+        };
         Structure {
             curve,
             forces,
@@ -126,6 +138,32 @@ impl Structure {
             u_mid_new: z.clone(),
             xdot: z.clone(),
             force: z,
+            tethered,
+            at_now: at.clone(),
+            at_half: at,
+        }
+    }
+
+    /// Where the points couple to the grid at tⁿ: `Xⁿ`, tethered points at `Z`.
+    fn transfer_now(&mut self) -> &[[f64; 2]] {
+        if self.tethered.is_empty() {
+            return &self.curve.x;
+        }
+        substitute(
+            &mut self.at_now,
+            &self.curve.x,
+            &self.curve.z,
+            &self.tethered,
+        );
+        &self.at_now
+    }
+
+    /// Where the points couple at n+½ (after [`Self::half_step_forces`]).
+    fn transfer_half(&self) -> &[[f64; 2]] {
+        if self.tethered.is_empty() {
+            &self.x_half
+        } else {
+            &self.at_half
         }
     }
 
@@ -162,6 +200,22 @@ impl Structure {
             p.predict_half(dt);
             p.accumulate(&self.curve, &self.x_half, &self.xdot, &mut self.force);
         }
+        if !self.tethered.is_empty() {
+            substitute(
+                &mut self.at_half,
+                &self.x_half,
+                &self.curve.z,
+                &self.tethered,
+            );
+        }
+    }
+}
+
+/// `out = x` with the points in `fixed` taken from `z`.
+fn substitute(out: &mut [[f64; 2]], x: &[[f64; 2]], z: &[[f64; 2]], fixed: &[usize]) {
+    out.copy_from_slice(x);
+    for &k in fixed {
+        out[k] = z[k];
     }
 }
 
@@ -293,13 +347,15 @@ impl IbSystem {
 
         // Uⁿ, X^{n+½}, F^{n+½}.
         for s in &mut self.structures {
+            let mut u_now = std::mem::take(&mut s.u_now);
             self.transfer.interpolate(
                 kernel,
                 fluid.vel.u.view(),
                 fluid.vel.v.view(),
-                &s.curve.x,
-                &mut s.u_now,
+                s.transfer_now(),
+                &mut u_now,
             );
+            s.u_now = u_now;
             s.half_step_forces(dt);
         }
         self.spread_forces(extra_force);
@@ -402,7 +458,7 @@ impl IbSystem {
         for s in &self.structures {
             self.transfer.spread_with(
                 kernel,
-                &s.x_half,
+                s.transfer_half(),
                 &s.force,
                 &s.curve.ds,
                 self.force.u.view_mut(),
@@ -558,10 +614,21 @@ fn interpolate_at_half(
     slot: HalfSlot,
 ) {
     for s in structures {
-        let out = match slot {
+        let slot_buf = match slot {
             HalfSlot::Old => &mut s.u_mid_old,
             HalfSlot::New => &mut s.u_mid_new,
         };
-        transfer.interpolate(kernel, vel.u.view(), vel.v.view(), &s.x_half, out);
+        let mut out = std::mem::take(slot_buf);
+        transfer.interpolate(
+            kernel,
+            vel.u.view(),
+            vel.v.view(),
+            s.transfer_half(),
+            &mut out,
+        );
+        match slot {
+            HalfSlot::Old => s.u_mid_old = out,
+            HalfSlot::New => s.u_mid_new = out,
+        }
     }
 }

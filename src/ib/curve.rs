@@ -22,6 +22,11 @@ pub struct SegmentCoefficients {
     pub rest_ratio: f64,
     /// Wall mass `M` (g/cm², mass per unit arclength per unit depth).
     pub mass: f64,
+    /// Couple the points to the fluid at their reference position `Z` instead of `X`
+    /// (spreading and interpolation; the forces still see `X`). For stiff holders whose
+    /// displacement stays far below `h` — the open vessel's anchors at the domain sides: moving
+    /// stencils let their points drift apart along modes the kernel cannot see (docs/ib.md §11).
+    pub tethered: bool,
 }
 
 impl Default for SegmentCoefficients {
@@ -33,6 +38,7 @@ impl Default for SegmentCoefficients {
             stretching: 0.0,
             rest_ratio: 1.0,
             mass: 0.0,
+            tethered: false,
         }
     }
 }
@@ -245,6 +251,15 @@ impl Curve {
     fn refresh_mass(&mut self) {
         let m = self.per_point(|c| c.mass);
         self.mass = m.iter().any(|&v| v > 0.0).then_some(m);
+    }
+
+    /// Indices of the points of tethered segments ([`SegmentCoefficients::tethered`]).
+    pub fn tethered_points(&self) -> Vec<usize> {
+        self.segments
+            .iter()
+            .filter(|s| s.coeffs.tethered)
+            .flat_map(|s| s.range.clone())
+            .collect()
     }
 
     /// A per-point array of one coefficient (zero outside every segment).

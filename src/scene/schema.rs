@@ -149,6 +149,10 @@ pub struct StructureSpec {
     /// Mass M (g/cm²), carried by penalty-tethered massive points.
     #[serde(default)]
     pub mass: f64,
+    /// Couple the curve to the fluid at its reference positions (a nearly rigid holder whose
+    /// displacement stays ≪ h; docs/ib.md §11).
+    #[serde(default)]
+    pub tethered: bool,
 }
 
 /// A curve given by its shape.
@@ -194,6 +198,10 @@ pub struct WallSpec {
     /// Target stiffness of the rigid bridges (100 c_s, A3).
     #[serde(default = "d_bridge_stiffness")]
     pub bridge_stiffness: f64,
+    /// Open layout: the anchors couple to the fluid at their reference positions (docs/ib.md
+    /// §11). `false` lets them move with their stencils like every other point.
+    #[serde(default = "yes")]
+    pub tethered_anchors: bool,
     /// Target stiffness of the reservoir walls (c_s/20, A3).
     #[serde(default = "d_reservoir_stiffness")]
     pub reservoir_stiffness: f64,
@@ -207,6 +215,10 @@ pub struct WallSpec {
     /// value.
     #[serde(default = "d_preload_taper")]
     pub preload_taper: f64,
+}
+
+fn yes() -> bool {
+    true
 }
 
 fn d_preload_taper() -> f64 {
@@ -238,6 +250,7 @@ impl Default for WallSpec {
             mass: d_wall_mass(),
             tension: 0.0,
             bridge_stiffness: d_bridge_stiffness(),
+            tethered_anchors: true,
             reservoir_stiffness: d_reservoir_stiffness(),
             initial_pressure: 0.0,
             preload_taper: d_preload_taper(),

@@ -6,10 +6,15 @@
 //!  south:  exterior (open) | stub | outlet(s) ............ | stub | exterior (open)
 //! ```
 //!
-//! The lumen's faces are those overlapping (x_c − R, x_c + R) at the side, so the profile,
+//! The inlet's faces are those overlapping (x_c − R, x_c + R) at the side, so the profile,
 //! which vanishes at ±R, is carried entirely by them. A no-slip stub of `gap` faces on each side
-//! of the lumen continues the wall to the boundary: the wall's kernel support (±2h) then lies
-//! on faces with the wall's own (zero) velocity, not on open ones.
+//! of the lumen continues the wall to the boundary. No *pressure* face may lie within the wall
+//! end's kernel reach (half the support, 2h for the 4-point kernels): the end points' stencils
+//! are clamped at the side, so a flow in the first rows of cells that they cannot see exists,
+//! and a pressure face within reach drives the lumen–tissue pressure difference through it
+//! (measured: 172 cm²/s through the exterior with the outlet's first face 0.03 cm from the wall
+//! end, docs/boundaries.md). The outlets therefore keep the reach from the wall on the lumen
+//! side, and the stub must be at least as wide on the tissue side.
 
 use super::shape::{Side as WallSide, VesselSpec};
 use std::ops::Range;
@@ -52,8 +57,9 @@ fn overlapping(x0: f64, h: f64, n: usize, a: f64, b: f64) -> Range<usize> {
     first..end.max(first)
 }
 
-/// The faces; `outlets[k]` is the k-th outlet's `(from, to)` or `None` for the whole lumen.
-/// Errors are messages for the scene key they name.
+/// The faces; `outlets[k]` is the k-th outlet's `(from, to)` or `None` for the whole lumen
+/// less the wall's reach; `reach_cells` is the kernel's half support. Errors are messages for
+/// the scene key they name.
 pub fn open_faces(
     spec: &VesselSpec,
     x0: f64,
@@ -61,17 +67,27 @@ pub fn open_faces(
     nx: usize,
     outlets: &[Option<(f64, f64)>],
     gap_cells: f64,
+    reach_cells: f64,
 ) -> Result<OpenFaces, (String, String)> {
+    if gap_cells < reach_cells {
+        return Err((
+            "exterior.gap_cells".into(),
+            format!(
+                "= {gap_cells}: the no-slip stub must cover the wall's kernel reach, {reach_cells} cells (an open face within it lets the lumen pressure leak around the wall end)"
+            ),
+        ));
+    }
     let inlet_lumen = lumen_at(spec, spec.domain_length);
     let outlet_lumen = lumen_at(spec, 0.0);
     let lumen_faces = |[c, r]: [f64; 2]| overlapping(x0, h, nx, c - r, c + r);
     let inlet = lumen_faces(inlet_lumen);
     let south = lumen_faces(outlet_lumen);
-    // Outlet faces lie wholly inside the lumen: a pressure face straddling the wall would hold
-    // the lumen pressure on the tissue side of the wall end and drive a leak around it
-    // (measured: half the mean flow bypassed the outlet at h = 1/8 before this).
+    // Outlet faces lie inside the lumen by the wall's reach (module docs). Merely overlapping
+    // faces let half the mean flow bypass the outlet at h = 1/8; faces wholly inside the lumen
+    // but within the reach let the full lumen pressure through the end points' blind rows.
     let [c, r] = outlet_lumen;
-    let south_inside = inside(x0, h, nx, c - r, c + r);
+    let reach = reach_cells * h;
+    let south_inside = inside(x0, h, nx, c - r + reach, c + r - reach);
     let gap = gap_cells.ceil().max(0.0) as usize;
     let exterior = |lumen: &Range<usize>| -> Vec<Range<usize>> {
         let mut out = Vec::new();
@@ -102,7 +118,7 @@ pub fn open_faces(
             return Err((
                 format!("outlets.{k}.from"),
                 format!(
-                    "the outlet must hold at least one face within the lumen's faces x ∈ [{}, {}] cm",
+                    "the outlet must hold at least one face, all within x ∈ [{}, {}] cm (the lumen less the wall's kernel reach)",
                     x0 + south_inside.start as f64 * h,
                     x0 + south_inside.end as f64 * h
                 ),
@@ -142,19 +158,26 @@ mod tests {
             domain_length: 12.0,
             ..VesselSpec::default()
         };
-        let f = open_faces(&spec, -2.0, 0.125, 32, &[None], 3.0).unwrap();
+        let f = open_faces(&spec, -2.0, 0.125, 32, &[None], 3.0, 2.0).unwrap();
         // R_up = 0.925: faces overlapping (−0.925, 0.925) are 8..24 (x from −1 to 1).
         assert_eq!(f.inlet, 8..24);
         assert_eq!(f.exterior_north, vec![0..5, 27..32]);
-        // R_dw = 0.78: faces wholly inside [−0.78, 0.78] are 10..22 (x from −0.75 to 0.75);
-        // the stub counts from the faces overlapping the lumen, 9..23.
-        assert_eq!(f.outlets, vec![10..22]);
+        // R_dw = 0.78 less the reach 2h = 0.25: faces wholly inside [−0.53, 0.53] are 12..20
+        // (x from −0.5 to 0.5); the stub counts from the faces overlapping the lumen, 9..23.
+        assert_eq!(f.outlets, vec![12..20]);
         assert_eq!(f.exterior_south, vec![0..6, 26..32]);
-        assert!(open_faces(&spec, -2.0, 0.125, 32, &[None], 9.0).is_err());
-        let two = [Some((-0.75, 0.0)), Some((0.0, 0.75))];
-        let f = open_faces(&spec, -2.0, 0.125, 32, &two, 3.0).unwrap();
-        assert_eq!(f.outlets, vec![10..16, 16..22]);
-        let wide = [Some((-0.78, 0.78))];
-        assert!(open_faces(&spec, -2.0, 0.125, 32, &wide, 3.0).is_ok());
+        assert!(open_faces(&spec, -2.0, 0.125, 32, &[None], 9.0, 2.0).is_err());
+        // A stub narrower than the kernel's reach is refused.
+        let err = open_faces(&spec, -2.0, 0.125, 32, &[None], 1.0, 2.0).unwrap_err();
+        assert_eq!(err.0, "exterior.gap_cells");
+        let two = [Some((-0.5, 0.0)), Some((0.0, 0.5))];
+        let f = open_faces(&spec, -2.0, 0.125, 32, &two, 3.0, 2.0).unwrap();
+        assert_eq!(f.outlets, vec![12..16, 16..20]);
+        // An outlet reaching into the wall's reach is refused.
+        let wide = [Some((-0.75, 0.75))];
+        assert!(open_faces(&spec, -2.0, 0.125, 32, &wide, 3.0, 2.0).is_err());
+        // The 2-point kernel reaches one cell: the outlet may come closer.
+        let f = open_faces(&spec, -2.0, 0.125, 32, &[None], 3.0, 1.0).unwrap();
+        assert_eq!(f.outlets, vec![11..21]);
     }
 }
