@@ -619,8 +619,8 @@ impl Model {
     }
 }
 
-/// The open boundary's parts as effects, with the limits of traction faces and resistive
-/// outlets.
+/// The open boundary's parts as effects, with the limits of traction faces, resistive outlets
+/// and backflow stabilisation.
 fn open_effects(
     o: &crate::open_boundary::OpenBoundary,
     grid: &Grid,
@@ -632,6 +632,26 @@ fn open_effects(
         dt: h * h * fluid.density / (4.0 * fluid.viscosity),
         reason: format!("traction faces, explicit viscous stress: h²ρ/(4μ), h = {h} cm"),
     });
+    // The backflow pressure −βρ(u·n)² uses the previous step's face velocity: an explicit
+    // feedback of gain ≈ 4β|u|Δt/h on the face's inflow (estimate; the jet test of
+    // tests/open_boundaries.rs blew up at β = 1, |u_in|Δt/h = 0.4, ran at β = 0.2).
+    let u_in = o
+        .inlet_waveform
+        .values()
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    let backflow_limit = |beta: Option<f64>| {
+        beta.filter(|b| *b > 0.0 && u_in > 0.0).map(|b| DtLimit {
+            dt: h / (4.0 * b * u_in),
+            reason: format!(
+                "explicit backflow pressure β = {b}: h/(4βU), U = {u_in:.4} cm/s the inlet's peak centre velocity (estimate)"
+            ),
+        })
+    };
+    let tighter = |a: Option<DtLimit>, b: Option<DtLimit>| match (a, b) {
+        (Some(a), Some(b)) => Some(if b.dt < a.dt { b } else { a }),
+        (a, b) => a.or(b),
+    };
     let at = |r: &Range<usize>| {
         format!(
             "faces {}..{} (x ∈ [{:.4}, {:.4}] cm)",
@@ -663,7 +683,7 @@ fn open_effects(
                 at(&x.faces),
                 x.detail
             ),
-            limit: x.limit.clone(),
+            limit: tighter(x.limit.clone(), backflow_limit(x.backflow)),
         }));
     }
     let ext: Vec<String> = o
@@ -680,8 +700,14 @@ fn open_effects(
         .collect();
     out.push(Effect::Open(OpenEffect {
         part: "open exterior",
-        detail: format!("traction-free, p = 0: {}", ext.join(", ")),
-        limit: traction_limit,
+        detail: format!(
+            "traction-free, p = 0: {}{}",
+            ext.join(", "),
+            o.exterior_backflow
+                .map(|b| format!(", backflow β = {b}"))
+                .unwrap_or_default()
+        ),
+        limit: tighter(traction_limit, backflow_limit(o.exterior_backflow)),
     }));
     out
 }
@@ -708,9 +734,15 @@ fn structure_effects(scene: &Scene, grid: &Grid, s: &crate::structures::Structur
             kernel_support: kernel.support(),
             ds_min: curve.ds_min(),
         };
+        let tethered = curve.tethered_points().len();
         let detail = format!(
-            "{} points, ds ≥ {:.3e} cm, {} kernel",
+            "{} points{}, ds ≥ {:.3e} cm, {} kernel",
             curve.len(),
+            if tethered > 0 {
+                format!(" ({tethered} tethered at their reference positions)")
+            } else {
+                String::new()
+            },
             ctx.ds_min,
             kernel.name()
         );

@@ -467,6 +467,45 @@ fn backflow_stabilisation_keeps_a_jet_through_the_outlet_stable() {
     );
 }
 
+/// `check` reports the explicit backflow pressure's limit h/(4βU) on the outlet and exterior.
+#[test]
+fn backflow_limit_is_reported_and_scales_with_beta() {
+    use ibvessel::model::Effect;
+    let limit = |beta: &str, part: &str| {
+        let sets = vec![
+            "domain.cells=[32,96]".to_string(),
+            format!("outlets.0.backflow={beta}"),
+            format!("exterior.backflow={beta}"),
+        ];
+        let loaded = load_scene(Path::new("cases/open_pressure.toml"), &sets).unwrap();
+        let model = Model::from_scene(&loaded).unwrap();
+        model
+            .effects
+            .iter()
+            .find_map(|e| match e {
+                Effect::Open(o) if o.part == part => o.limit.clone(),
+                _ => None,
+            })
+            .expect("a limit")
+    };
+    for part in ["open outlet", "open exterior"] {
+        let (a, b) = (limit("0.2", part), limit("1.0", part));
+        assert!(a.reason.contains("backflow"), "{part}: {}", a.reason);
+        assert!(
+            (a.dt / b.dt - 5.0).abs() < 1e-9,
+            "{part}: {} vs {}",
+            a.dt,
+            b.dt
+        );
+        // h = 0.125 cm, the shipped waveform's peak centre velocity ≈ 100 cm/s.
+        assert!(
+            (b.dt - 0.125 / (4.0 * 100.0746)).abs() < 1e-6,
+            "{part}: {}",
+            b.dt
+        );
+    }
+}
+
 #[test]
 fn open_scene_errors_are_located() {
     let base = std::fs::read_to_string("cases/open_pressure.toml").unwrap();
