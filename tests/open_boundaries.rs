@@ -3,7 +3,10 @@
 //! balance of an open-vessel run, and backflow stabilisation. Each runs in well under 30 s in
 //! release and can fail.
 
-use ibvessel::boundary::{backflow_pressure, Waveform, Windkessel, WomersleyInlet};
+use ibvessel::boundary::{
+    backflow_drag, backflow_pressure, backflow_tangential_ratio, Waveform, Windkessel,
+    WomersleyInlet,
+};
 use ibvessel::compare::series::Series;
 use ibvessel::fluid::{ConvectionScheme, FluidParams, FluidSolver, SolverParams, ViscousTreatment};
 use ibvessel::grid::{BoundaryConditions, FaceBc, Grid, SideBc, StaggeredVelocity};
@@ -422,8 +425,16 @@ fn jet_through_outlet(beta: Option<f64>, steps: usize) -> Result<f64, (usize, f6
     let mut reversed: f64 = 0.0;
     for n in 0..steps {
         if let Some(b) = beta {
+            // Both parts of σn = −Pn + βρ min(u·n, 0)u, as the open vessel applies them: the
+            // pressure on each face, the Robin ghost of the tangential velocity at each node.
+            let u_n = |i: usize| -fluid.vel.v[[1, i + 1]];
             for i in 0..nx {
-                bc.south.pressure[i] = backflow_pressure(0.0, -fluid.vel.v[[1, i + 1]], 1.0, b);
+                bc.south.pressure[i] = backflow_pressure(0.0, u_n(i), 1.0, b);
+            }
+            for k in 1..nx {
+                let kappa =
+                    0.5 * (backflow_drag(u_n(k - 1), 1.0, b) + backflow_drag(u_n(k), 1.0, b));
+                bc.south.tangential_ghost_ratio[k] = backflow_tangential_ratio(kappa, mu, h);
             }
         }
         let ok = fluid.step(dt, None, &bc).is_ok();
@@ -453,7 +464,8 @@ fn backflow_stabilisation_keeps_a_jet_through_the_outlet_stable() {
     let with = jet_through_outlet(Some(0.2), steps);
     eprintln!("without stabilisation: {without:?}; with β = 0.2: {with:?}");
     // Measured: without, |u| passes 20 U at step 1232 (t = 0.31 s), 7 rows above the outlet;
-    // with β = 0.2 the run completes, the largest reversed outlet velocity 83 cm/s.
+    // with β = 0.2 the run completes, the largest reversed outlet velocity 41 cm/s (83 with
+    // the normal part of the condition alone).
     let (_, t_fail, row) = without.expect_err("the unstabilised outlet should blow up here");
     assert!(
         row <= 16,

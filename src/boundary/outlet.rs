@@ -67,9 +67,44 @@ pub fn backflow_pressure(p: f64, u_n: f64, rho: f64, beta: f64) -> f64 {
     }
 }
 
+/// The drag coefficient `κ = β ρ max(−u·n, 0)` (dyn·s/cm³) of the tangential part of the same
+/// condition, `μ ∂u_t/∂n = β ρ min(u·n, 0) u_t = −κ u_t`: zero where fluid leaves.
+pub fn backflow_drag(u_n: f64, rho: f64, beta: f64) -> f64 {
+    beta * rho * (-u_n).max(0.0)
+}
+
+/// The traction `μ ∂u_t/∂n = −κ u_t` as the ratio ghost/interior of the tangential velocity
+/// half a cell beyond the side: `(1 − A)/(1 + A)` with `A = κh/(2μ)` (1, a copy, for κ = 0).
+/// It lies in (−1, 1], so the ghost never amplifies the interior; without viscosity the ghost
+/// mirrors the interior (u_t = 0 where the drag acts).
+pub fn backflow_tangential_ratio(kappa: f64, mu: f64, h: f64) -> f64 {
+    if kappa <= 0.0 {
+        return 1.0;
+    }
+    if mu <= 0.0 {
+        return -1.0;
+    }
+    let a = kappa * h / (2.0 * mu);
+    (1.0 - a) / (1.0 + a)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tangential_backflow_is_a_robin_ghost_on_inflow_only() {
+        assert_eq!(backflow_drag(5.0, 1.0, 0.2), 0.0);
+        assert_eq!(backflow_tangential_ratio(0.0, 0.04, 0.1), 1.0);
+        // κ = 0.2 × 1 × 10 = 2, A = 2 × 0.1 / 0.08 = 2.5 → (1 − 2.5)/(1 + 2.5).
+        let kappa = backflow_drag(-10.0, 1.0, 0.2);
+        let r = backflow_tangential_ratio(kappa, 0.04, 0.1);
+        assert!((r - (-1.5 / 3.5)).abs() < 1e-15);
+        // The discrete condition it encodes: μ (g − a)/h = −κ (g + a)/2.
+        let (a, g) = (1.0, r);
+        assert!((0.04 * (g - a) / 0.1 + kappa * (g + a) / 2.0).abs() < 1e-12);
+        assert_eq!(backflow_tangential_ratio(kappa, 0.0, 0.1), -1.0);
+    }
 
     #[test]
     fn backflow_acts_only_on_inflow() {

@@ -158,13 +158,14 @@ fn fill_tangential(a: &mut ArrayViewMut2<f64>, f: &ComponentFrame, cols: std::op
 /// Where the velocity is prescribed, the quadratic through the wall value `g` and the two
 /// nearest interior values (`8g/3 − 2a₁ + a₂/3`): third-order accurate, so the 3-point
 /// Laplacian is exact for a parabolic profile and plane Poiseuille flow is reproduced to
-/// round-off. Elsewhere (outlets) a copy, i.e. zero normal derivative.
+/// round-off. Elsewhere (outlets) the side's ghost ratio times the interior value: a copy
+/// (zero normal derivative) unless backflow stabilisation set a Robin traction there.
 #[inline]
 fn tangential_ghost(side: &SideBc, node: usize, interior: f64, far: f64) -> f64 {
     if side.tangential_prescribed(node) {
         8.0 / 3.0 * side.tangential_velocity[node] - 2.0 * interior + far / 3.0
     } else {
-        interior
+        side.tangential_ghost_ratio[node] * interior
     }
 }
 

@@ -72,6 +72,11 @@ pub struct SideBc {
     pub tangential_velocity: Vec<f64>,
     /// Outlet pressure at each boundary face (dyn/cm²), used by `Pressure` faces.
     pub pressure: Vec<f64>,
+    /// At the nodes where the tangential velocity is free (between pressure faces): the ghost
+    /// is this ratio times the first interior value (`len = faces + 1`). 1 (the default) is a
+    /// zero normal derivative; `(1 − A)/(1 + A)` is the Robin traction `μ ∂u_t/∂n = −κ u_t`
+    /// with `A = κh/(2μ)` (the tangential part of backflow stabilisation).
+    pub tangential_ghost_ratio: Vec<f64>,
 }
 
 impl SideBc {
@@ -81,6 +86,7 @@ impl SideBc {
             normal_velocity: vec![0.0; faces],
             tangential_velocity: vec![0.0; faces + 1],
             pressure: vec![0.0; faces],
+            tangential_ghost_ratio: vec![1.0; faces + 1],
         }
     }
 
@@ -99,6 +105,8 @@ impl SideBc {
         self.tangential_velocity
             .copy_from_slice(&other.tangential_velocity);
         self.pressure.copy_from_slice(&other.pressure);
+        self.tangential_ghost_ratio
+            .copy_from_slice(&other.tangential_ghost_ratio);
     }
 
     pub fn faces(&self) -> usize {

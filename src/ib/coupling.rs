@@ -540,6 +540,11 @@ fn average_bc(out: &mut BoundaryConditions, a: &BoundaryConditions, b: &Boundary
             &sb.tangential_velocity,
         );
         avg(&mut o.pressure, &sa.pressure, &sb.pressure);
+        avg(
+            &mut o.tangential_ghost_ratio,
+            &sa.tangential_ghost_ratio,
+            &sb.tangential_ghost_ratio,
+        );
     }
 }
 

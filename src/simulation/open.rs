@@ -6,7 +6,9 @@
 
 use super::vessel::{lumen_area, mid_crossings, VesselRow};
 use crate::boundary::womersley_inlet::gauss_legendre;
-use crate::boundary::{backflow_pressure, Waveform, WomersleyInlet};
+use crate::boundary::{
+    backflow_drag, backflow_pressure, backflow_tangential_ratio, Waveform, WomersleyInlet,
+};
 use crate::diagnostics::cycle::VesselSample;
 use crate::diagnostics::probes::{mean_pressure, mean_pressure_union, v_at};
 use crate::fluid::FluidSolver;
@@ -131,6 +133,12 @@ pub struct OpenDriver {
     inlet: InletFaces,
     vessel: Vessel,
     density: f64,
+    viscosity: f64,
+    /// Backflow β of each face of the south and north sides (0: no stabilisation there).
+    beta_south: Vec<f64>,
+    beta_north: Vec<f64>,
+    /// Per-face drag κ = βρ max(−u·n, 0) of the last `fill_bc` (scratch).
+    drag: Vec<f64>,
     pressure: Option<Waveform>,
     /// Index of the left and right wall curves among the IB structures.
     pub wall_index: [usize; 2],
@@ -149,6 +157,39 @@ fn south_out(v: &ndarray::Array2<f64>, i: usize) -> f64 {
 
 fn north_out(grid: &Grid, v: &ndarray::Array2<f64>, i: usize) -> f64 {
     v[[grid.ny + 1, i + 1]]
+}
+
+/// The tangential part of backflow stabilisation along one side: at each node between faces
+/// with β > 0, the Robin ghost ratio for the mean drag κ of its stabilised neighbours
+/// ([`backflow_tangential_ratio`]); nodes without a stabilised neighbour are left alone (their
+/// ratio stays 1, and nodes next to a velocity face are prescribed anyway).
+fn tangential_backflow(
+    beta: &[f64],
+    u_n: &dyn Fn(usize) -> f64,
+    rho: f64,
+    mu: f64,
+    h: f64,
+    drag: &mut [f64],
+    ratio: &mut [f64],
+) {
+    for (i, (d, b)) in drag.iter_mut().zip(beta).enumerate() {
+        *d = if *b > 0.0 {
+            backflow_drag(u_n(i), rho, *b)
+        } else {
+            0.0
+        };
+    }
+    for (k, r) in ratio.iter_mut().enumerate() {
+        let neighbours = [k.checked_sub(1), Some(k).filter(|&f| f < beta.len())];
+        let (mut sum, mut n) = (0.0, 0);
+        for f in neighbours.into_iter().flatten().filter(|&f| beta[f] > 0.0) {
+            sum += drag[f];
+            n += 1;
+        }
+        if n > 0 {
+            *r = backflow_tangential_ratio(sum / n as f64, mu, h);
+        }
+    }
 }
 
 impl OpenDriver {
@@ -174,6 +215,19 @@ impl OpenDriver {
         let n_free = s.structures.len();
         let mid = vessel.regions.mid;
         let q0 = inlet.flux(0.0);
+        let (mut beta_south, mut beta_north) = (vec![0.0; g.nx], vec![0.0; g.nx]);
+        for o in &open.outlets {
+            beta_south[o.faces.clone()].fill(o.backflow.unwrap_or(0.0));
+        }
+        let b_ext = open.exterior_backflow.unwrap_or(0.0);
+        for (betas, ranges) in [
+            (&mut beta_south, &open.faces.exterior_south),
+            (&mut beta_north, &open.faces.exterior_north),
+        ] {
+            for r in ranges {
+                betas[r.clone()].fill(b_ext);
+            }
+        }
         Ok(Some(OpenDriver {
             q_out: vec![q0 / open.outlets.len().max(1) as f64; open.outlets.len()],
             scratch: vec![0.0; open.faces.inlet.len()],
@@ -181,6 +235,10 @@ impl OpenDriver {
             open,
             vessel,
             density: s.fluid.density,
+            viscosity: s.fluid.viscosity,
+            beta_south,
+            beta_north,
+            drag: vec![0.0; g.nx],
             pressure: model.pressure_waveform.clone(),
             wall_index: [n_free, n_free + 1],
             reference_mid: [mid.x_left, mid.x_right],
@@ -241,6 +299,28 @@ impl OpenDriver {
                     bc.south.pressure[i] = p;
                 }
             }
+        }
+        if let Some(v) = vel {
+            let south_un = |i: usize| south_out(v, i);
+            let north_un = |i: usize| north_out(grid, v, i);
+            tangential_backflow(
+                &self.beta_south,
+                &south_un,
+                rho,
+                self.viscosity,
+                grid.hy,
+                &mut self.drag,
+                &mut bc.south.tangential_ghost_ratio,
+            );
+            tangential_backflow(
+                &self.beta_north,
+                &north_un,
+                rho,
+                self.viscosity,
+                grid.hy,
+                &mut self.drag,
+                &mut bc.north.tangential_ghost_ratio,
+            );
         }
     }
 
