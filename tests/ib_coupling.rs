@@ -228,3 +228,51 @@ fn dt_limits_report_each_force_and_the_combined_binding_one() {
 fn validate_ib_quick_table_passes() {
     assert_eq!(ibvessel::validate::run("ib", true), Ok(true));
 }
+
+/// A tethered curve spreads its force at its reference positions Z, not at X: displace a
+/// ring rigidly by δ and the spread force's centroid stays at the reference centre (a moving
+/// ring's follows X).
+#[test]
+fn a_tethered_curve_couples_at_its_reference_positions() {
+    let centroid = |tethered: bool| {
+        let (mut fluid, bc) = walled_box(32);
+        let mut c =
+            Curve::circle("ring", [0.5, 0.5], 0.2, 0.015).with_uniform(SegmentCoefficients {
+                target: 1e3,
+                tethered,
+                ..Default::default()
+            });
+        let delta = 0.3 / 32.0;
+        for x in &mut c.x {
+            x[0] += delta;
+        }
+        let mut ib = IbSystem::new(
+            vec![Structure::new(c, None)],
+            KernelKind::Cosine4,
+            IbScheme::Midpoint,
+            &fluid,
+            &SolverParams::default(),
+        )
+        .unwrap();
+        ib.step(&mut fluid, 1e-5, &bc, None).unwrap();
+        // u faces sit at x = i h (storage column i + 1).
+        let f = &ib.eulerian_force().u;
+        let (mut num, mut den) = (0.0, 0.0);
+        for ((_, col), v) in f.indexed_iter() {
+            let x = (col as f64 - 1.0) / 32.0;
+            num += x * v.abs();
+            den += v.abs();
+        }
+        (num / den, delta)
+    };
+    let (tethered, _) = centroid(true);
+    let (moving, delta) = centroid(false);
+    assert!(
+        (tethered - 0.5).abs() < 1e-3 * delta,
+        "tethered centroid {tethered}"
+    );
+    assert!(
+        (moving - 0.5 - delta).abs() < 0.05 * delta,
+        "moving centroid {moving}"
+    );
+}

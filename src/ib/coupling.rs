@@ -144,26 +144,16 @@ impl Structure {
         }
     }
 
-    /// Where the points couple to the grid at tⁿ: `Xⁿ`, tethered points at `Z`.
-    fn transfer_now(&mut self) -> &[[f64; 2]] {
-        if self.tethered.is_empty() {
-            return &self.curve.x;
-        }
-        substitute(
-            &mut self.at_now,
-            &self.curve.x,
-            &self.curve.z,
-            &self.tethered,
-        );
-        &self.at_now
-    }
-
-    /// Where the points couple at n+½ (after [`Self::half_step_forces`]).
-    fn transfer_half(&self) -> &[[f64; 2]] {
-        if self.tethered.is_empty() {
-            &self.x_half
-        } else {
-            &self.at_half
+    /// Refreshes where the points couple to the grid at tⁿ (`Xⁿ`, tethered points at `Z`);
+    /// read it with [`coupling_points`]`(&s.tethered, &s.at_now, &s.curve.x)`.
+    fn refresh_at_now(&mut self) {
+        if !self.tethered.is_empty() {
+            substitute(
+                &mut self.at_now,
+                &self.curve.x,
+                &self.curve.z,
+                &self.tethered,
+            );
         }
     }
 
@@ -208,6 +198,21 @@ impl Structure {
                 &self.tethered,
             );
         }
+    }
+}
+
+/// The positions a structure couples at: its own (`Xⁿ` or `X^{n+½}`), or the copy with the
+/// tethered points at `Z` when it has any. A free function of the fields, so a caller can
+/// borrow a structure's output buffers mutably beside it.
+fn coupling_points<'a>(
+    tethered: &[usize],
+    substituted: &'a [[f64; 2]],
+    own: &'a [[f64; 2]],
+) -> &'a [[f64; 2]] {
+    if tethered.is_empty() {
+        own
+    } else {
+        substituted
     }
 }
 
@@ -347,15 +352,14 @@ impl IbSystem {
 
         // Uⁿ, X^{n+½}, F^{n+½}.
         for s in &mut self.structures {
-            let mut u_now = std::mem::take(&mut s.u_now);
+            s.refresh_at_now();
             self.transfer.interpolate(
                 kernel,
                 fluid.vel.u.view(),
                 fluid.vel.v.view(),
-                s.transfer_now(),
-                &mut u_now,
+                coupling_points(&s.tethered, &s.at_now, &s.curve.x),
+                &mut s.u_now,
             );
-            s.u_now = u_now;
             s.half_step_forces(dt);
         }
         self.spread_forces(extra_force);
@@ -458,7 +462,7 @@ impl IbSystem {
         for s in &self.structures {
             self.transfer.spread_with(
                 kernel,
-                s.transfer_half(),
+                coupling_points(&s.tethered, &s.at_half, &s.x_half),
                 &s.force,
                 &s.curve.ds,
                 self.force.u.view_mut(),
@@ -619,21 +623,11 @@ fn interpolate_at_half(
     slot: HalfSlot,
 ) {
     for s in structures {
-        let slot_buf = match slot {
+        let out = match slot {
             HalfSlot::Old => &mut s.u_mid_old,
             HalfSlot::New => &mut s.u_mid_new,
         };
-        let mut out = std::mem::take(slot_buf);
-        transfer.interpolate(
-            kernel,
-            vel.u.view(),
-            vel.v.view(),
-            s.transfer_half(),
-            &mut out,
-        );
-        match slot {
-            HalfSlot::Old => s.u_mid_old = out,
-            HalfSlot::New => s.u_mid_new = out,
-        }
+        let at = coupling_points(&s.tethered, &s.at_half, &s.x_half);
+        transfer.interpolate(kernel, vel.u.view(), vel.v.view(), at, out);
     }
 }
