@@ -223,7 +223,7 @@ fn open_vessel_mass_balance_and_columns() {
     let sets: Vec<String> = [
         "domain.cells=[32,96]",
         "time.dt=1e-4",
-        "time.cycles=0.25",
+        "time.cycles=1",
         "output.fields=false",
         "output.series_every=1",
     ]
@@ -260,7 +260,8 @@ fn open_vessel_mass_balance_and_columns() {
     }
     // (2) The lumen: ∫(q_up − q_dw) dt against its area change (= ∫ q_exterior dt). The
     // difference is the flow through the immersed wall (leakage at h = 1/8, ds = h/2),
-    // measured 0.010 cm²/s per mmHg of transmural pressure (docs/boundaries.md).
+    // measured 0.0079 cm²/s per mmHg of transmural pressure over the first cycle
+    // (docs/boundaries.md).
     let net = trapezoid(&t, &q_up) - trapezoid(&t, &q_dw);
     let d_area = area[area.len() - 1] - area[0];
     let p_mean = trapezoid(&t, &col(&s, "p_transmural")) / (t[t.len() - 1] - t[0]);
@@ -268,7 +269,12 @@ fn open_vessel_mass_balance_and_columns() {
     let duration = t[t.len() - 1] - t[0];
     let leak_rate = leak / duration / p_mean;
     eprintln!("mass balance: ∫(q_up − q_dw) = {net:.4} cm², ΔA = {d_area:.4} cm², leak {leak:.4} cm² over {duration} s at {p_mean:.1} mmHg: {leak_rate:.4} cm²/s/mmHg");
-    assert!(d_area > 0.3, "the artery swells in systole: ΔA = {d_area}");
+    let swing =
+        area.iter().fold(f64::MIN, |a, b| a.max(*b)) - area.iter().fold(f64::MAX, |a, b| a.min(*b));
+    assert!(
+        swing > 0.3,
+        "the artery swells in systole: area swing {swing}"
+    );
     assert!(
         leak > 0.0 && leak_rate < 0.05,
         "∫(q_up − q_dw) = {net:.4}, ΔA = {d_area:.4}, leak {leak:.4} cm² ({leak_rate:.3} cm²/s/mmHg)"
