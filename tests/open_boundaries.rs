@@ -545,8 +545,16 @@ fn open_scene_errors_are_located() {
             "set by the open vessel",
         ),
         ("exterior.gap_cells=200", "no open exterior face"),
+        ("exterior.gap_cells=1", "kernel reach"),
+        (
+            "outlets.0.from=-0.75 && outlets.0.to=0.75",
+            "less the wall's kernel reach",
+        ),
+        ("wall.tethered_anchors=3", "expected a boolean"),
     ] {
-        let err = parse_scene(&base, "open.toml", &[set.to_string()])
+        // Several overrides of one case are joined by "&&".
+        let sets: Vec<String> = set.split(" && ").map(str::to_string).collect();
+        let err = parse_scene(&base, "open.toml", &sets)
             .and_then(|l| Model::from_scene(&l))
             .map(|_| ())
             .expect_err(set);
