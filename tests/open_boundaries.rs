@@ -4,8 +4,7 @@
 //! release and can fail.
 
 use ibvessel::boundary::{
-    backflow_drag, backflow_pressure, backflow_tangential_ratio, Waveform, Windkessel,
-    WomersleyInlet,
+    backflow_pressure, stabilise_backflow, Waveform, Windkessel, WomersleyInlet,
 };
 use ibvessel::compare::series::Series;
 use ibvessel::fluid::{ConvectionScheme, FluidParams, FluidSolver, SolverParams, ViscousTreatment};
@@ -431,17 +430,11 @@ fn jet_through_outlet(beta: Option<f64>, steps: usize) -> Result<f64, (usize, f6
     let mut reversed: f64 = 0.0;
     for n in 0..steps {
         if let Some(b) = beta {
-            // Both parts of σn = −Pn + βρ min(u·n, 0)u, as the open vessel applies them: the
-            // pressure on each face, the Robin ghost of the tangential velocity at each node.
-            let u_n = |i: usize| -fluid.vel.v[[1, i + 1]];
-            for i in 0..nx {
-                bc.south.pressure[i] = backflow_pressure(0.0, u_n(i), 1.0, b);
-            }
-            for k in 1..nx {
-                let kappa =
-                    0.5 * (backflow_drag(u_n(k - 1), 1.0, b) + backflow_drag(u_n(k), 1.0, b));
-                bc.south.tangential_ghost_ratio[k] = backflow_tangential_ratio(kappa, mu, h);
-            }
+            // Both parts of σn = −Pn + βρ min(u·n, 0)u, by the function the open vessel uses:
+            // the pressure on each face, the Robin ghost of the tangential velocity at each node.
+            let u_n: Vec<f64> = (0..nx).map(|i| -fluid.vel.v[[1, i + 1]]).collect();
+            bc.south.pressure.fill(0.0);
+            stabilise_backflow(&vec![b; nx], &u_n, 1.0, mu, h, &mut bc.south);
         }
         let ok = fluid.step(dt, None, &bc).is_ok();
         let speed = fluid.vel.max_abs();

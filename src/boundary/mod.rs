@@ -12,7 +12,9 @@ pub mod windkessel;
 pub mod womersley_inlet;
 
 pub use feedback::PressureFeedback;
-pub use outlet::{backflow_drag, backflow_pressure, backflow_tangential_ratio, OutletModel};
+pub use outlet::{
+    backflow_drag, backflow_pressure, backflow_tangential_ratio, stabilise_backflow, OutletModel,
+};
 pub use waveform::{Waveform, WaveformError};
 pub use windkessel::{fit_to_waveform, RcrFit, ResistanceOutlet, Windkessel};
 pub use womersley_inlet::WomersleyInlet;

@@ -88,6 +88,39 @@ pub fn backflow_tangential_ratio(kappa: f64, mu: f64, h: f64) -> f64 {
     (1.0 - a) / (1.0 + a)
 }
 
+/// Both parts of backflow stabilisation along one side, from the outward normal velocity
+/// `u_n` of each face (the previous step's): on each face with `beta > 0` the pressure already
+/// in `side` is lowered by [`backflow_pressure`], and at each node next to such a face the
+/// tangential ghost ratio becomes [`backflow_tangential_ratio`] of the mean drag of its
+/// stabilised neighbours. Other faces and nodes are left alone (nodes next to a velocity face
+/// are prescribed anyway).
+pub fn stabilise_backflow(
+    beta: &[f64],
+    u_n: &[f64],
+    rho: f64,
+    mu: f64,
+    h: f64,
+    side: &mut crate::grid::SideBc,
+) {
+    for (f, &b) in beta.iter().enumerate().filter(|(_, b)| **b > 0.0) {
+        side.pressure[f] = backflow_pressure(side.pressure[f], u_n[f], rho, b);
+    }
+    for (k, r) in side.tangential_ghost_ratio.iter_mut().enumerate() {
+        let (mut sum, mut n) = (0.0, 0);
+        for f in [k.checked_sub(1), (k < beta.len()).then_some(k)]
+            .into_iter()
+            .flatten()
+            .filter(|&f| beta[f] > 0.0)
+        {
+            sum += backflow_drag(u_n[f], rho, beta[f]);
+            n += 1;
+        }
+        if n > 0 {
+            *r = backflow_tangential_ratio(sum / n as f64, mu, h);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,9 +6,7 @@
 
 use super::vessel::{lumen_area, mid_crossings, VesselRow};
 use crate::boundary::womersley_inlet::gauss_legendre;
-use crate::boundary::{
-    backflow_drag, backflow_pressure, backflow_tangential_ratio, Waveform, WomersleyInlet,
-};
+use crate::boundary::{stabilise_backflow, Waveform, WomersleyInlet};
 use crate::diagnostics::cycle::VesselSample;
 use crate::diagnostics::probes::{mean_pressure, mean_pressure_union, v_at};
 use crate::fluid::FluidSolver;
@@ -137,8 +135,8 @@ pub struct OpenDriver {
     /// Backflow β of each face of the south and north sides (0: no stabilisation there).
     beta_south: Vec<f64>,
     beta_north: Vec<f64>,
-    /// Per-face drag κ = βρ max(−u·n, 0) of the last `fill_bc` (scratch).
-    drag: Vec<f64>,
+    /// Outward normal velocity of each face of one side (scratch of `fill_bc`).
+    u_n: Vec<f64>,
     pressure: Option<Waveform>,
     /// Index of the left and right wall curves among the IB structures.
     pub wall_index: [usize; 2],
@@ -157,39 +155,6 @@ fn south_out(v: &ndarray::Array2<f64>, i: usize) -> f64 {
 
 fn north_out(grid: &Grid, v: &ndarray::Array2<f64>, i: usize) -> f64 {
     v[[grid.ny + 1, i + 1]]
-}
-
-/// The tangential part of backflow stabilisation along one side: at each node between faces
-/// with β > 0, the Robin ghost ratio for the mean drag κ of its stabilised neighbours
-/// ([`backflow_tangential_ratio`]); nodes without a stabilised neighbour are left alone (their
-/// ratio stays 1, and nodes next to a velocity face are prescribed anyway).
-fn tangential_backflow(
-    beta: &[f64],
-    u_n: &dyn Fn(usize) -> f64,
-    rho: f64,
-    mu: f64,
-    h: f64,
-    drag: &mut [f64],
-    ratio: &mut [f64],
-) {
-    for (i, (d, b)) in drag.iter_mut().zip(beta).enumerate() {
-        *d = if *b > 0.0 {
-            backflow_drag(u_n(i), rho, *b)
-        } else {
-            0.0
-        };
-    }
-    for (k, r) in ratio.iter_mut().enumerate() {
-        let neighbours = [k.checked_sub(1), Some(k).filter(|&f| f < beta.len())];
-        let (mut sum, mut n) = (0.0, 0);
-        for f in neighbours.into_iter().flatten().filter(|&f| beta[f] > 0.0) {
-            sum += drag[f];
-            n += 1;
-        }
-        if n > 0 {
-            *r = backflow_tangential_ratio(sum / n as f64, mu, h);
-        }
-    }
 }
 
 impl OpenDriver {
@@ -238,7 +203,7 @@ impl OpenDriver {
             viscosity: s.fluid.viscosity,
             beta_south,
             beta_north,
-            drag: vec![0.0; g.nx],
+            u_n: vec![0.0; g.nx],
             pressure: model.pressure_waveform.clone(),
             wall_index: [n_free, n_free + 1],
             reference_mid: [mid.x_left, mid.x_right],
@@ -266,62 +231,26 @@ impl OpenDriver {
             // North side: the downstream direction is −y.
             bc.north.normal_velocity[k] = -s;
         }
-        let rho = self.density;
         for o in &self.open.outlets {
-            let p = o.model.pressure(t);
-            for i in o.faces.clone() {
-                bc.south.pressure[i] = match (o.backflow, vel) {
-                    (Some(beta), Some(v)) => backflow_pressure(p, south_out(v, i), rho, beta),
-                    _ => p,
-                };
-            }
+            bc.south.pressure[o.faces.clone()].fill(o.model.pressure(t));
         }
-        let beta = self.open.exterior_backflow;
-        for (side, ranges) in [
-            (0, &self.open.faces.exterior_north),
-            (1, &self.open.faces.exterior_south),
-        ] {
-            for i in ranges.iter().flat_map(|r| r.clone()) {
-                let p = match (beta, vel) {
-                    (Some(b), Some(v)) => {
-                        let un = if side == 0 {
-                            north_out(grid, v, i)
-                        } else {
-                            south_out(v, i)
-                        };
-                        backflow_pressure(0.0, un, rho, b)
-                    }
-                    _ => 0.0,
-                };
-                if side == 0 {
-                    bc.north.pressure[i] = p;
-                } else {
-                    bc.south.pressure[i] = p;
-                }
-            }
+        for r in &self.open.faces.exterior_north {
+            bc.north.pressure[r.clone()].fill(0.0);
         }
-        if let Some(v) = vel {
-            let south_un = |i: usize| south_out(v, i);
-            let north_un = |i: usize| north_out(grid, v, i);
-            tangential_backflow(
-                &self.beta_south,
-                &south_un,
-                rho,
-                self.viscosity,
-                grid.hy,
-                &mut self.drag,
-                &mut bc.south.tangential_ghost_ratio,
-            );
-            tangential_backflow(
-                &self.beta_north,
-                &north_un,
-                rho,
-                self.viscosity,
-                grid.hy,
-                &mut self.drag,
-                &mut bc.north.tangential_ghost_ratio,
-            );
+        for r in &self.open.faces.exterior_south {
+            bc.south.pressure[r.clone()].fill(0.0);
         }
+        let Some(v) = vel else { return };
+        // Backflow stabilisation, both parts, on the faces that ask for it.
+        let (rho, mu, h) = (self.density, self.viscosity, grid.hy);
+        for (i, u) in self.u_n.iter_mut().enumerate() {
+            *u = south_out(v, i);
+        }
+        stabilise_backflow(&self.beta_south, &self.u_n, rho, mu, h, &mut bc.south);
+        for (i, u) in self.u_n.iter_mut().enumerate() {
+            *u = north_out(grid, v, i);
+        }
+        stabilise_backflow(&self.beta_north, &self.u_n, rho, mu, h, &mut bc.north);
     }
 
     /// The initial pressure field: the first outlet's pressure inside the lumen, 0 in the
