@@ -648,9 +648,9 @@ fn open_effects(
             ),
         })
     };
-    let tighter = |a: Option<DtLimit>, b: Option<DtLimit>| match (a, b) {
-        (Some(a), Some(b)) => Some(if b.dt < a.dt { b } else { a }),
-        (a, b) => a.or(b),
+    let tighter = |a: Option<DtLimit>, b: Option<DtLimit>| {
+        let both: Vec<DtLimit> = a.into_iter().chain(b).collect();
+        crate::ib::stability::binding(&both).cloned()
     };
     let at = |r: &Range<usize>| {
         format!(

@@ -428,13 +428,17 @@ fn jet_through_outlet(beta: Option<f64>, steps: usize) -> Result<f64, (usize, f6
     let mut fluid = FluidSolver::new(grid, bc.clone(), params, SolverParams::default()).unwrap();
     let dt = 0.2 * h / u_in;
     let mut reversed: f64 = 0.0;
+    let betas = vec![beta.unwrap_or(0.0); nx];
+    let mut u_n = vec![0.0; nx];
     for n in 0..steps {
-        if let Some(b) = beta {
+        if beta.is_some() {
             // Both parts of σn = −Pn + βρ min(u·n, 0)u, by the function the open vessel uses:
             // the pressure on each face, the Robin ghost of the tangential velocity at each node.
-            let u_n: Vec<f64> = (0..nx).map(|i| -fluid.vel.v[[1, i + 1]]).collect();
+            for (i, u) in u_n.iter_mut().enumerate() {
+                *u = -fluid.vel.v[[1, i + 1]];
+            }
             bc.south.pressure.fill(0.0);
-            stabilise_backflow(&vec![b; nx], &u_n, 1.0, mu, h, &mut bc.south);
+            stabilise_backflow(&betas, &u_n, 1.0, mu, h, &mut bc.south);
         }
         let ok = fluid.step(dt, None, &bc).is_ok();
         let speed = fluid.vel.max_abs();
