@@ -1,5 +1,7 @@
 //! Exact solutions of the incompressible Navier–Stokes equations used for verification.
 
+use crate::grid::{Grid, StaggeredVelocity};
+
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -20,6 +22,7 @@ pub trait ExactFlow: Send + Sync {
 /// Decaying Taylor–Green vortex on a periodic box of size `lx × ly` starting at `(x0, y0)`:
 /// `u = U sin(a x̂) cos(b ŷ) E`, `v = −U (a/b) cos(a x̂) sin(b ŷ) E`, `E = e^{−ν(a²+b²)t}`,
 /// an exact solution with convection because `(u·∇)u` is a gradient.
+#[derive(Clone, Copy, Debug)]
 pub struct TaylorGreen {
     pub amplitude: f64,
     pub a: f64,
@@ -68,6 +71,7 @@ impl ExactFlow for TaylorGreen {
 
 /// Plane Poiseuille flow between walls at `lo` and `hi` across one axis with centreline speed
 /// `vc` along the other; the body force that drives it is `8 μ vc / W²`.
+#[derive(Clone, Copy, Debug)]
 pub struct Poiseuille {
     pub lo: f64,
     pub hi: f64,
@@ -154,6 +158,24 @@ impl ExactFlow for Womersley {
     fn body_force(&self, t: f64) -> (f64, f64) {
         (0.0, self.amplitude * (self.omega * t).cos())
     }
+}
+
+/// Samples an exact flow onto the faces of a grid (ghosts are filled by the solver).
+pub fn sample_velocity(grid: &Grid, exact: &dyn ExactFlow, t: f64) -> StaggeredVelocity {
+    let mut vel = StaggeredVelocity::zeros(grid);
+    for j in 0..grid.ny {
+        for i in 0..=grid.nx {
+            let (x, y) = grid.u_face(i, j);
+            vel.u[[j + 1, i + 1]] = exact.velocity(x, y, t).0;
+        }
+    }
+    for j in 0..=grid.ny {
+        for i in 0..grid.nx {
+            let (x, y) = grid.v_face(i, j);
+            vel.v[[j + 1, i + 1]] = exact.velocity(x, y, t).1;
+        }
+    }
+    vel
 }
 
 #[cfg(test)]

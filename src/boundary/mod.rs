@@ -20,7 +20,7 @@ pub use windkessel::{fit_to_waveform, RcrFit, ResistanceOutlet, Windkessel};
 pub use womersley_inlet::WomersleyInlet;
 
 /// 1 mmHg in dyn/cm².
-pub const MMHG: f64 = 1333.22;
+pub use crate::units::DYN_PER_CM2_PER_MMHG as MMHG;
 
 /// A model parameter out of range; `name` is the scene key it comes from.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

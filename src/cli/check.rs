@@ -59,6 +59,13 @@ pub fn describe_model(model: &Model) -> String {
             }
         }
     }
+    for l in crate::model::combined_limits(&model.effects) {
+        let _ = writeln!(
+            r,
+            "  combined: dt ≤ {:.4e} s ({}; an estimate beside the measured per-force limits)",
+            l.dt, l.reason
+        );
+    }
     match model.binding_dt_limit() {
         Some(l) => {
             let _ = writeln!(r, "binding limit: dt ≤ {:.4e} s ({})", l.dt, l.reason);

@@ -5,7 +5,7 @@
 //! own usage errors also exit with 2).
 
 mod batch;
-mod check;
+pub mod check;
 mod compare;
 mod progress;
 mod run;

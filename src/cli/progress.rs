@@ -40,8 +40,19 @@ impl Progress for Bar {
 
     fn update(&mut self, t: f64, step: usize) {
         if let Some(bar) = &self.bar {
-            bar.set_position(step as u64);
-            bar.set_message(format!("{t:.4}/{}", self.t_end));
+            // The message is formatted about a thousand times per run, not every step.
+            let every = (bar.length().unwrap_or(1) / 1000).max(1);
+            if step as u64 % every == 0 {
+                bar.set_position(step as u64);
+                bar.set_message(format!("{t:.4}/{}", self.t_end));
+            }
+        }
+    }
+
+    fn warn(&mut self, message: &str) {
+        match &self.bar {
+            Some(bar) => bar.println(message),
+            None => eprintln!("{message}"),
         }
     }
 

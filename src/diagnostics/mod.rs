@@ -3,5 +3,6 @@
 
 pub mod cycle;
 pub mod probes;
+pub mod vessel;
 pub mod wss;
 pub mod wss_cycle;

@@ -5,9 +5,9 @@
 use super::{
     ConvectionScheme, FluidParams, FluidSolver, PressureSolver, SolverParams, ViscousTreatment,
 };
+use crate::analysis::exact::sample_velocity;
 use crate::analysis::exact::TaylorGreen;
 use crate::grid::{BoundaryConditions, Grid};
-use crate::validate::flows::sample_velocity;
 use std::time::Instant;
 
 /// One measured configuration.

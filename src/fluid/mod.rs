@@ -81,6 +81,10 @@ pub struct StepStats {
     pub pressure_residual: f64,
     pub pressure_converged: bool,
     pub helmholtz_cycles: [usize; 2],
+    /// Final residual of each component's Helmholtz solve (0 without one).
+    pub helmholtz_residual: [f64; 2],
+    /// Both Helmholtz solves reached their tolerance (true without one).
+    pub helmholtz_converged: bool,
     /// Mean of the Poisson right-hand side removed in a singular problem: a large value means
     /// the boundary velocities are not mass-consistent.
     pub rhs_mean_removed: f64,
@@ -122,8 +126,15 @@ pub struct FluidSolver {
     phi: Array2<f64>,
     /// Boundary pressure carried by `p` (at n − ½) and the normal strain at outlets (for the
     /// time-centred traction condition).
+    /// Boundary pressure at n − ½ on outlet faces, and its next value (n + ½).
     p_boundary: SideValues,
-    strain_prev: Option<SideValues>,
+    p_new: SideValues,
+    /// φ on the boundary faces, `p_new − p_boundary`.
+    phi_b: SideValues,
+    /// ∂u_n/∂n next to outlet faces, this step's and the last step's.
+    strain_now: SideValues,
+    strain_prev: SideValues,
+    has_strain_prev: bool,
     conv_prev: Option<StaggeredVelocity>,
     lap_prev: Option<StaggeredVelocity>,
     // Scratch.
@@ -179,8 +190,12 @@ impl FluidSolver {
             res: zeros.clone(),
             corr: zeros,
             bc_star: bc.clone(),
+            p_new: p_boundary.clone(),
+            phi_b: p_boundary.clone(),
+            strain_now: p_boundary.clone(),
+            strain_prev: p_boundary.clone(),
+            has_strain_prev: false,
             p_boundary,
-            strain_prev: None,
             conv_prev: None,
             lap_prev: None,
             mg_p,
@@ -211,11 +226,10 @@ impl FluidSolver {
             let level = outlet.iter().sum::<f64>() / outlet.len() as f64;
             solver_state.p.fill(level);
         }
-        let g = solver_state.p_boundary.clone();
         projection::fill_cell_ghosts(
             &solver_state.grid,
             &solver_state.bc,
-            as_slices(&g),
+            as_slices(&solver_state.p_boundary),
             &mut solver_state.p.view_mut(),
         );
         solver_state.fill_velocity_ghosts();
@@ -244,8 +258,12 @@ impl FluidSolver {
     /// Sets the pressure at n − ½.
     pub fn set_pressure(&mut self, p: &Array2<f64>) {
         self.p.assign(p);
-        let g = self.p_boundary.clone();
-        projection::fill_cell_ghosts(&self.grid, &self.bc, as_slices(&g), &mut self.p.view_mut());
+        projection::fill_cell_ghosts(
+            &self.grid,
+            &self.bc,
+            as_slices(&self.p_boundary),
+            &mut self.p.view_mut(),
+        );
     }
 
     /// Fills ghosts and prescribed faces of the velocity from the current boundary data.
@@ -280,6 +298,8 @@ impl FluidSolver {
     ///
     /// `force` is the body-force density at t^{n+½} on the faces (dyn/cm³), `bc_next` the
     /// boundary data at tⁿ⁺¹ (same kinds as the current ones; values may change).
+    /// Advances the fluid from tⁿ to tⁿ⁺¹ with the body force `force` (dyn/cm³ at n + ½)
+    /// and the boundary data `bc_next` at n + 1.
     pub fn step(
         &mut self,
         dt: f64,
@@ -287,66 +307,76 @@ impl FluidSolver {
         bc_next: &BoundaryConditions,
     ) -> Result<StepStats, FluidError> {
         self.ensure_helmholtz(dt)?;
-        let rho = self.params.density;
-        let nu = self.nu();
-        let mut stats = StepStats::default();
-        let grid = self.grid.clone();
-
-        // Explicit terms at time level n.
-        self.fill_velocity_ghosts();
-        let has_conv = self.params.convection.is_some();
-        let explicit_visc =
-            self.params.viscous == ViscousTreatment::Explicit && self.params.viscosity > 0.0;
-        let cn_visc =
-            self.params.viscous == ViscousTreatment::CrankNicolson && self.params.viscosity > 0.0;
-        let (wu, wv, wp) = (grid.nx + 3, grid.nx + 2, grid.nx + 2);
-        {
-            let fu = ComponentFrame::u(&grid, &self.bc);
-            let fv = ComponentFrame::v(&grid, &self.bc);
-            let (u, v) = (flat(&self.vel.u), flat(&self.vel.v));
-            if let Some(scheme) = self.params.convection {
-                let (cu, cv) = (&mut self.conv.u, &mut self.conv.v);
-                rayon::join(
-                    || convection::convection::<false>(u, wu, v, wv, &fu, scheme, flat_mut(cu)),
-                    || convection::convection::<true>(v, wv, u, wu, &fv, scheme, flat_mut(cv)),
-                );
-            }
-            if explicit_visc || cn_visc {
-                let (lu, lv) = (&mut self.lap.u, &mut self.lap.v);
-                rayon::join(
-                    || viscous::laplacian::<false>(u, wu, &fu, flat_mut(lu)),
-                    || viscous::laplacian::<true>(v, wv, &fv, flat_mut(lv)),
-                );
-            }
+        let mut stats = StepStats {
+            helmholtz_converged: true,
+            ..StepStats::default()
+        };
+        self.explicit_terms();
+        self.predictor_rhs(dt, force);
+        self.boundary_data_next(dt, bc_next);
+        self.viscous_solve(dt, &mut stats);
+        self.project(dt, &mut stats);
+        self.update_pressure(dt);
+        self.shift_history();
+        self.steps += 1;
+        if !self.vel.is_finite() {
+            return Err(FluidError::NonFinite(self.steps));
         }
+        Ok(stats)
+    }
 
-        // Pressure at n − ½ with its boundary values.
-        let pb = self.p_boundary.clone();
-        projection::fill_cell_ghosts(&grid, &self.bc, as_slices(&pb), &mut self.p.view_mut());
+    fn has_viscosity(&self, treatment: ViscousTreatment) -> bool {
+        self.params.viscous == treatment && self.params.viscosity > 0.0
+    }
 
-        // Right-hand sides of the predictor in each component's frame.
-        let (ab_now, ab_prev) = if self.conv_prev.is_some() {
-            (1.5, -0.5)
-        } else {
-            (1.0, 0.0)
+    /// Convection and the viscous Laplacian of uⁿ.
+    fn explicit_terms(&mut self) {
+        self.fill_velocity_ghosts();
+        let grid = &self.grid;
+        let (wu, wv) = (grid.nx + 3, grid.nx + 2);
+        let fu = ComponentFrame::u(grid, &self.bc);
+        let fv = ComponentFrame::v(grid, &self.bc);
+        let (u, v) = (flat(&self.vel.u), flat(&self.vel.v));
+        if let Some(scheme) = self.params.convection {
+            let (cu, cv) = (&mut self.conv.u, &mut self.conv.v);
+            rayon::join(
+                || convection::convection::<false>(u, wu, v, wv, &fu, scheme, flat_mut(cu)),
+                || convection::convection::<true>(v, wv, u, wu, &fv, scheme, flat_mut(cv)),
+            );
+        }
+        if self.params.viscosity > 0.0 {
+            let (lu, lv) = (&mut self.lap.u, &mut self.lap.v);
+            rayon::join(
+                || viscous::laplacian::<false>(u, wu, &fu, flat_mut(lu)),
+                || viscous::laplacian::<true>(v, wv, &fv, flat_mut(lv)),
+            );
+        }
+    }
+
+    /// The predictor's right-hand side in each component's frame, with the pressure at
+    /// n − ½ and its boundary values.
+    fn predictor_rhs(&mut self, dt: f64, force: Option<&StaggeredVelocity>) {
+        let grid = &self.grid;
+        let (wu, wv, wp) = (grid.nx + 3, grid.nx + 2, grid.nx + 2);
+        projection::fill_cell_ghosts(
+            grid,
+            &self.bc,
+            as_slices(&self.p_boundary),
+            &mut self.p.view_mut(),
+        );
+        let ab = |prev: bool| if prev { [1.5, -0.5] } else { [1.0, 0.0] };
+        let coef = predictor::Coefficients {
+            dt,
+            rho: self.params.density,
+            nu: self.nu(),
+            ab: ab(self.conv_prev.is_some()),
+            lap_ab: ab(self.lap_prev.is_some()),
+            convection: self.params.convection.is_some(),
+            explicit_viscosity: self.has_viscosity(ViscousTreatment::Explicit),
+            cn_viscosity: self.has_viscosity(ViscousTreatment::CrankNicolson),
         };
         for comp in 0..2 {
             let frame = self.frame(comp, &self.bc);
-            let (lap_now, lap_old) = if self.lap_prev.is_some() {
-                (1.5, -0.5)
-            } else {
-                (1.0, 0.0)
-            };
-            let coef = predictor::Coefficients {
-                dt,
-                rho,
-                nu,
-                ab: [ab_now, ab_prev],
-                lap_ab: [lap_now, lap_old],
-                convection: has_conv,
-                explicit_viscosity: explicit_visc,
-                cn_viscosity: cn_visc,
-            };
             let inputs = predictor::Inputs {
                 width: if comp == 0 { wu } else { wv },
                 a: comp_slice(&self.vel, comp),
@@ -364,27 +394,33 @@ impl FluidSolver {
                 predictor::assemble_rhs::<true>(&frame, &coef, inputs, flat_mut(&mut self.rhs.v));
             }
         }
+    }
 
-        // Boundary data at n + 1; the predictor sees the tangential wall velocity corrected
-        // by the last increment (BCM 2001) so that the projected velocity meets the wall.
-        let strain_now = self.outlet_strain();
-        let p_new = self.outlet_pressure(bc_next, &strain_now);
+    /// Boundary data at n + 1; the predictor sees the tangential wall velocity corrected by
+    /// the last increment (BCM 2001) so that the projected velocity meets the wall. Fills
+    /// `strain_now` and the outlet pressure at n + ½, `p_new`.
+    fn boundary_data_next(&mut self, dt: f64, bc_next: &BoundaryConditions) {
+        self.outlet_strain();
+        self.outlet_pressure(bc_next);
         self.bc.assign_values(bc_next);
         self.bc_star.assign_values(bc_next);
         self.add_slip_correction(dt);
+    }
 
-        // Predictor u*.
+    /// The predictor u*: the Crank–Nicolson Helmholtz solves, or the explicit update.
+    fn viscous_solve(&mut self, dt: f64, stats: &mut StepStats) {
+        let cn_visc = self.has_viscosity(ViscousTreatment::CrankNicolson);
         let umax = self.vel.max_abs().max(1e-30);
         self.star.u.assign(&self.vel.u);
         self.star.v.assign(&self.vel.v);
         for comp in 0..2 {
             let frame = self.frame(comp, &self.bc_star);
             if cn_visc {
-                let c = 0.5 * nu * dt;
+                let c = 0.5 * self.nu() * dt;
                 let tol = self.solver.tolerance * umax;
                 let mg = &mut self.mg_uv.as_mut().expect("Helmholtz solvers built")[comp];
                 let max_cycles = self.solver.max_cycles;
-                stats.helmholtz_cycles[comp] = if comp == 0 {
+                let solve = if comp == 0 {
                     helmholtz_solve::<false>(
                         [&mut self.star.u, &mut self.res.u, &mut self.corr.u],
                         &self.rhs.u,
@@ -405,6 +441,16 @@ impl FluidSolver {
                         max_cycles,
                     )
                 };
+                stats.helmholtz_cycles[comp] = solve.cycles;
+                stats.helmholtz_residual[comp] = solve.residual;
+                // The stopping test is relative to |uⁿ|, unreachable from rest (|uⁿ| = 0):
+                // judge convergence against the larger of |uⁿ| and |u*| instead.
+                let scale = umax.max(
+                    component_view(&self.star, comp)
+                        .iter()
+                        .fold(0.0, |m, x| m.max(x.abs())),
+                );
+                stats.helmholtz_converged &= solve.residual <= self.solver.tolerance * scale;
             } else {
                 let mut star = component_view_mut(&mut self.star, comp);
                 let rhs = component_view(&self.rhs, comp);
@@ -419,23 +465,24 @@ impl FluidSolver {
             }
             fill_ghosts(&mut component_view_mut(&mut self.star, comp), &frame);
         }
+    }
 
-        // Projection: −∇²φ = −(ρ/Δt)∇·u*, with φ = p_b^{n+½} − p_b^{n−½} at outlets.
-        let phi_b: SideValues = std::array::from_fn(|k| {
-            p_new[k]
-                .iter()
+    /// Projection: −∇²φ = −(ρ/Δt)∇·u*, with φ = p_b^{n+½} − p_b^{n−½} at outlets, and the
+    /// correction of the free faces u = u* − (Δt/ρ)∇φ.
+    fn project(&mut self, dt: f64, stats: &mut StepStats) {
+        let rho = self.params.density;
+        let grid = &self.grid;
+        for k in 0..4 {
+            for ((d, a), b) in self.phi_b[k]
+                .iter_mut()
+                .zip(&self.p_new[k])
                 .zip(&self.p_boundary[k])
-                .map(|(a, b)| a - b)
-                .collect()
-        });
-        projection::divergence_scaled(
-            &grid,
-            &self.star.u,
-            &self.star.v,
-            -rho / dt,
-            &mut self.rhs_p,
-        );
-        projection::add_dirichlet_data(&grid, &self.bc, as_slices(&phi_b), &mut self.rhs_p);
+            {
+                *d = a - b;
+            }
+        }
+        projection::divergence_scaled(grid, &self.star.u, &self.star.v, -rho / dt, &mut self.rhs_p);
+        projection::add_dirichlet_data(grid, &self.bc, as_slices(&self.phi_b), &mut self.rhs_p);
         let umax = self.star.max_abs().max(1e-30);
         let abs_tol = self.solver.tolerance * umax / grid.h() * rho / dt;
         if let Some(fft) = self.fft.as_mut() {
@@ -449,9 +496,13 @@ impl FluidSolver {
             stats.pressure_converged = st.converged;
             stats.rhs_mean_removed = st.rhs_mean_removed;
         }
-        projection::fill_cell_ghosts(&grid, &self.bc, as_slices(&phi_b), &mut self.phi.view_mut());
-
-        // Correct the free faces: u = u* − (Δt/ρ)∇φ.
+        projection::fill_cell_ghosts(
+            grid,
+            &self.bc,
+            as_slices(&self.phi_b),
+            &mut self.phi.view_mut(),
+        );
+        let (wu, wv, wp) = (grid.nx + 3, grid.nx + 2, grid.nx + 2);
         for comp in 0..2 {
             let frame = self.frame(comp, &self.bc);
             let c = dt / (rho * frame.h_normal);
@@ -478,10 +529,15 @@ impl FluidSolver {
             fill_ghosts(&mut component_view_mut(&mut self.star, comp), &frame);
         }
         std::mem::swap(&mut self.vel, &mut self.star);
+    }
 
-        // Pressure update p^{n+½} = p^{n−½} + φ − (νΔt/2)∇²φ (the last term with CN only).
-        let cvisc = if cn_visc { 0.5 * nu * dt } else { 0.0 };
-        projection::update_pressure(&grid, &self.phi, cvisc, &mut self.p);
+    /// p^{n+½} = p^{n−½} + φ − (νΔt/2)∇²φ (the last term with Crank–Nicolson only), and the
+    /// boundary pressure and strain become the next step's old values.
+    fn update_pressure(&mut self, dt: f64) {
+        let grid = &self.grid;
+        let cn_visc = self.has_viscosity(ViscousTreatment::CrankNicolson);
+        let cvisc = if cn_visc { 0.5 * self.nu() * dt } else { 0.0 };
+        projection::update_pressure(grid, &self.phi, cvisc, &mut self.p);
         if self.bc.pressure_singular() {
             let n = (grid.nx * grid.ny) as f64;
             let mean = self.p.slice(s![1..=grid.ny, 1..=grid.nx]).sum() / n;
@@ -489,33 +545,32 @@ impl FluidSolver {
                 .slice_mut(s![1..=grid.ny, 1..=grid.nx])
                 .mapv_inplace(|x| x - mean);
         }
-        self.p_boundary = p_new;
-        self.strain_prev = Some(strain_now);
+        std::mem::swap(&mut self.p_boundary, &mut self.p_new);
+        std::mem::swap(&mut self.strain_prev, &mut self.strain_now);
+        self.has_strain_prev = true;
         projection::fill_cell_ghosts(
-            &grid,
+            grid,
             &self.bc,
             as_slices(&self.p_boundary),
             &mut self.p.view_mut(),
         );
+    }
 
-        // Multistep history.
-        if has_conv {
+    /// The multistep (AB2) history: this step's explicit terms become the previous ones.
+    fn shift_history(&mut self) {
+        let grid = &self.grid;
+        if self.params.convection.is_some() {
             let prev = self
                 .conv_prev
-                .get_or_insert_with(|| StaggeredVelocity::zeros(&grid));
+                .get_or_insert_with(|| StaggeredVelocity::zeros(grid));
             std::mem::swap(prev, &mut self.conv);
         }
-        if explicit_visc {
+        if self.has_viscosity(ViscousTreatment::Explicit) {
             let prev = self
                 .lap_prev
-                .get_or_insert_with(|| StaggeredVelocity::zeros(&grid));
+                .get_or_insert_with(|| StaggeredVelocity::zeros(grid));
             std::mem::swap(prev, &mut self.lap);
         }
-        self.steps += 1;
-        if !self.vel.is_finite() {
-            return Err(FluidError::NonFinite(self.steps));
-        }
-        Ok(stats)
     }
 
     fn frame<'a>(&self, comp: usize, bc: &'a BoundaryConditions) -> ComponentFrame<'a> {
@@ -570,57 +625,58 @@ impl FluidSolver {
         }
     }
 
-    /// ∂u_n/∂n in the cell next to each outlet face (zero elsewhere), `[west, east, south, north]`.
-    fn outlet_strain(&self) -> SideValues {
+    /// ∂u_n/∂n in the cell next to each outlet face (zero elsewhere) into `strain_now`,
+    /// `[west, east, south, north]`.
+    fn outlet_strain(&mut self) {
         let g = &self.grid;
         let (u, v) = (&self.vel.u, &self.vel.v);
-        let col = |side: &crate::grid::SideBc, f: &dyn Fn(usize) -> f64| -> Vec<f64> {
-            side.kinds
-                .iter()
-                .enumerate()
-                .map(|(k, kind)| if kind.is_pressure() { f(k) } else { 0.0 })
-                .collect()
+        let col = |side: &crate::grid::SideBc, out: &mut Vec<f64>, f: &dyn Fn(usize) -> f64| {
+            for (k, (o, kind)) in out.iter_mut().zip(&side.kinds).enumerate() {
+                *o = if kind.is_pressure() { f(k) } else { 0.0 };
+            }
         };
-        [
-            col(&self.bc.west, &|j| (u[[j + 1, 2]] - u[[j + 1, 1]]) / g.hx),
-            col(&self.bc.east, &|j| {
-                (u[[j + 1, g.nx + 1]] - u[[j + 1, g.nx]]) / g.hx
-            }),
-            col(&self.bc.south, &|i| (v[[2, i + 1]] - v[[1, i + 1]]) / g.hy),
-            col(&self.bc.north, &|i| {
-                (v[[g.ny + 1, i + 1]] - v[[g.ny, i + 1]]) / g.hy
-            }),
-        ]
+        let [w, e, so, n] = &mut self.strain_now;
+        col(&self.bc.west, w, &|j| {
+            (u[[j + 1, 2]] - u[[j + 1, 1]]) / g.hx
+        });
+        col(&self.bc.east, e, &|j| {
+            (u[[j + 1, g.nx + 1]] - u[[j + 1, g.nx]]) / g.hx
+        });
+        col(&self.bc.south, so, &|i| {
+            (v[[2, i + 1]] - v[[1, i + 1]]) / g.hy
+        });
+        col(&self.bc.north, n, &|i| {
+            (v[[g.ny + 1, i + 1]] - v[[g.ny, i + 1]]) / g.hy
+        });
     }
 
-    /// The boundary pressure at n + ½ on outlet faces: the mean of the prescribed values at n
-    /// and n + 1, plus `μ ∂u_n/∂n` extrapolated to n + ½ on traction outlets.
-    fn outlet_pressure(&self, bc_next: &BoundaryConditions, strain_now: &SideValues) -> SideValues {
+    /// The boundary pressure at n + ½ on outlet faces into `p_new`: the mean of the
+    /// prescribed values at n and n + 1, plus `μ ∂u_n/∂n` extrapolated to n + ½ on traction
+    /// outlets.
+    fn outlet_pressure(&mut self, bc_next: &BoundaryConditions) {
         let mu = self.params.viscosity;
-        std::array::from_fn(|k| {
-            let side = Side::ALL[k];
+        for (k, side) in Side::ALL.into_iter().enumerate() {
             let next = bc_next.side(side);
-            next.kinds
-                .iter()
-                .enumerate()
-                .map(|(f, kind)| match kind {
+            let now = self.bc.side(side);
+            for (f, (out, kind)) in self.p_new[k].iter_mut().zip(&next.kinds).enumerate() {
+                *out = match kind {
                     crate::grid::FaceBc::Pressure { traction } => {
-                        let now = self.bc.side(side).pressure[f];
-                        let mut pb = 0.5 * (now + next.pressure[f]);
+                        let mut pb = 0.5 * (now.pressure[f] + next.pressure[f]);
                         if *traction {
-                            let s_now = strain_now[k][f];
-                            let s_mid = match &self.strain_prev {
-                                Some(sp) => 1.5 * s_now - 0.5 * sp[k][f],
-                                None => s_now,
+                            let s_now = self.strain_now[k][f];
+                            let s_mid = if self.has_strain_prev {
+                                1.5 * s_now - 0.5 * self.strain_prev[k][f]
+                            } else {
+                                s_now
                             };
                             pb += mu * s_mid;
                         }
                         pb
                     }
                     _ => 0.0,
-                })
-                .collect()
-        })
+                };
+            }
+        }
     }
 }
 
@@ -680,7 +736,7 @@ fn frame_view_mut<const T: bool>(a: &mut Array2<f64>) -> ArrayViewMut2<'_, f64> 
 
 /// The Crank–Nicolson Helmholtz solve `(1 − c∇²_h) a = rhs` of one component on its own
 /// arrays `[a, res, corr]` (`a` holds the initial guess; `res` and `corr` are scratch and may
-/// be swapped with `a`); returns the sweeps or cycles used.
+/// be swapped with `a`); returns the sweeps or cycles used and the final residual.
 fn helmholtz_solve<const T: bool>(
     [star, res, corr]: [&mut Array2<f64>; 3],
     rhs: &Array2<f64>,
@@ -689,7 +745,7 @@ fn helmholtz_solve<const T: bool>(
     c: f64,
     tol: f64,
     max_cycles: usize,
-) -> usize {
+) -> HelmholtzSolve {
     let width = star.ncols();
     let cols = frame.face_positions() + 2;
     // With c/h² small the operator is nearly the identity and point Jacobi converges by
@@ -698,7 +754,7 @@ fn helmholtz_solve<const T: bool>(
     let jacobi = cd < 0.2;
     let limit = max_cycles.max(if jacobi { 50 } else { 0 });
     let mut cycles = 0;
-    loop {
+    let residual = loop {
         fill_ghosts(&mut frame_view_mut::<T>(star), frame);
         if jacobi {
             // Residual and sweep in one pass into `res`; taken only if still needed.
@@ -713,7 +769,7 @@ fn helmholtz_solve<const T: bool>(
                 flat_mut(res),
             );
             if r <= tol || cycles >= limit {
-                break;
+                break r;
             }
             cycles += 1;
             std::mem::swap(star, res);
@@ -727,7 +783,7 @@ fn helmholtz_solve<const T: bool>(
                 flat_mut(res),
             );
             if r <= tol || cycles >= limit {
-                break;
+                break r;
             }
             cycles += 1;
             corr.fill(0.0);
@@ -737,8 +793,14 @@ fn helmholtz_solve<const T: bool>(
             );
             predictor::add_free_scaled::<T>(flat_mut(star), flat(corr), width, 1.0, frame);
         }
-    }
-    cycles
+    };
+    HelmholtzSolve { cycles, residual }
+}
+
+/// What one Helmholtz solve did.
+struct HelmholtzSolve {
+    cycles: usize,
+    residual: f64,
 }
 
 fn comp_slice(v: &StaggeredVelocity, comp: usize) -> &[f64] {

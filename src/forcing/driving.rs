@@ -18,39 +18,85 @@
 //! equation (pressure gradient, viscosity, convection) act on top, so inside Ω₀ the velocity
 //! sits within `O(their size × ρ/α)` of `u₀`.
 
+use crate::analysis::exact::Womersley;
+use crate::boundary::waveform::Waveform;
 use crate::grid::{Grid, StaggeredVelocity};
 use crate::ib::DtLimit;
+use std::sync::Arc;
 
-/// The desired velocity `u₀(x, y, t)` (cm/s).
+/// The desired velocity `u₀(x, y, t)` (cm/s). Plain data (no captured state), so a region
+/// is resolved once in the model and cloned into each run.
+#[derive(Clone)]
 pub enum DesiredVelocity {
     /// Any field.
-    Field(Box<dyn Fn(f64, f64, f64) -> [f64; 2] + Send + Sync>),
-    /// The paper's Eq. (16): `u₀ = (0, v_c(t) g(x))`, `g = 1 − ((x − x_c)/R)²` clipped at 0.
-    /// The sign is the caller's (`v_c < 0` for flow towards −y).
+    Field(Arc<dyn Fn(f64, f64, f64) -> [f64; 2] + Send + Sync>),
+    /// The exact 2D Womersley profile along y, `u₀ = (0, w(x, t))`.
+    Womersley(Womersley),
+    /// The paper's Eq. (16): `u₀ = (0, −s(t) g(x))`, `g = 1 − ((x − x_c)/R)²` clipped at 0,
+    /// with `s` the downstream centre speed (the blood flows towards −y).
     ParabolicY {
         x_c: f64,
         half_width: f64,
-        center_speed: Box<dyn Fn(f64) -> f64 + Send + Sync>,
+        downstream: CenterSpeed,
     },
+}
+
+/// The downstream centre speed of a parabolic region (cm/s).
+#[derive(Clone, Debug)]
+pub enum CenterSpeed {
+    /// Read from a waveform (Ω_up: the inlet waveform).
+    Waveform(Waveform),
+    /// Set between steps by a controller (Ω_dw: the pressure feedback).
+    Controlled(f64),
+}
+
+impl CenterSpeed {
+    pub fn at(&self, t: f64) -> f64 {
+        match self {
+            CenterSpeed::Waveform(w) => w.value(t),
+            CenterSpeed::Controlled(s) => *s,
+        }
+    }
+}
+
+impl std::fmt::Debug for DesiredVelocity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DesiredVelocity::Field(_) => f.write_str("Field(..)"),
+            DesiredVelocity::Womersley(w) => f.debug_tuple("Womersley").field(w).finish(),
+            DesiredVelocity::ParabolicY {
+                x_c,
+                half_width,
+                downstream,
+            } => f
+                .debug_struct("ParabolicY")
+                .field("x_c", x_c)
+                .field("half_width", half_width)
+                .field("downstream", downstream)
+                .finish(),
+        }
+    }
 }
 
 impl DesiredVelocity {
     pub fn at(&self, x: f64, y: f64, t: f64) -> [f64; 2] {
         match self {
             DesiredVelocity::Field(f) => f(x, y, t),
+            DesiredVelocity::Womersley(w) => [0.0, w.v(x, t)],
             DesiredVelocity::ParabolicY {
                 x_c,
                 half_width,
-                center_speed,
+                downstream,
             } => {
                 let z = (x - x_c) / half_width;
-                [0.0, center_speed(t) * (1.0 - z * z).max(0.0)]
+                [0.0, -downstream.at(t) * (1.0 - z * z).max(0.0)]
             }
         }
     }
 }
 
 /// A rectangle of faces driven towards a desired velocity with strength α (g/(cm³·s)).
+#[derive(Clone, Debug)]
 pub struct DrivingRegion {
     pub name: String,
     /// `[[x_lo, x_hi], [y_lo, y_hi]]` (cm); a face belongs when `lo ≤ pos < hi` on both axes.
@@ -174,7 +220,30 @@ impl DrivingRegion {
         }
     }
 
-    /// No explicit limit: the exact integration is unconditionally stable.
+    /// Sets the centre speed of a controlled parabolic region (no effect on other kinds).
+    pub fn set_controlled_speed(&mut self, speed: f64) {
+        if let DesiredVelocity::ParabolicY {
+            downstream: CenterSpeed::Controlled(s),
+            ..
+        } = &mut self.desired
+        {
+            *s = speed;
+        }
+    }
+
+    /// The controlled centre speed, if this region has one.
+    pub fn controlled_speed(&self) -> Option<f64> {
+        match &self.desired {
+            DesiredVelocity::ParabolicY {
+                downstream: CenterSpeed::Controlled(s),
+                ..
+            } => Some(*s),
+            _ => None,
+        }
+    }
+
+    /// No explicit limit: the exact integration is unconditionally stable (listed by `check`
+    /// so that the absence of a limit is stated, not assumed).
     pub fn dt_limit(&self) -> Option<DtLimit> {
         None
     }
@@ -196,7 +265,7 @@ mod tests {
                 &grid,
                 [[0.0, 1.0], [0.0, 1.0]],
                 alpha,
-                DesiredVelocity::Field(Box::new(move |_, _, t| [a + b * t, 0.0])),
+                DesiredVelocity::Field(Arc::new(move |_, _, t| [a + b * t, 0.0])),
             );
             let mut vel = StaggeredVelocity::zeros(&grid);
             vel.u.fill(u_n);

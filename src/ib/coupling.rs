@@ -19,6 +19,7 @@ use super::stability::{binding, DtLimit, StabilityContext};
 use super::transfer::{SpreadStrategy, TransferGrid, TransferScratch};
 use crate::fluid::{FluidError, FluidSolver, SolverParams, StepStats};
 use crate::grid::{BoundaryConditions, Side, StaggeredVelocity};
+use std::sync::Arc;
 
 /// Which IB time-stepping scheme [`IbSystem::step`] uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -81,7 +82,7 @@ pub struct IbStepStats {
 /// and the per-point buffers a step needs (allocated once).
 pub struct Structure {
     pub curve: Curve,
-    pub forces: Vec<Box<dyn LagrangianForce>>,
+    pub forces: Vec<Arc<dyn LagrangianForce>>,
     pub penalty: Option<PenaltyMass>,
     x_half: Vec<[f64; 2]>,
     /// `Uⁿ = J(Xⁿ)uⁿ`.
@@ -115,7 +116,7 @@ impl Structure {
     /// A structure with explicitly given forces (e.g. for tests that switch one off).
     pub fn with_forces(
         curve: Curve,
-        forces: Vec<Box<dyn LagrangianForce>>,
+        forces: Vec<Arc<dyn LagrangianForce>>,
         penalty: Option<PenaltyMass>,
     ) -> Self {
         let n = curve.len();
@@ -347,10 +348,23 @@ impl IbSystem {
         extra_force: Option<&StaggeredVelocity>,
     ) -> Result<IbStepStats, IbError> {
         let step = self.steps + 1;
-        let kernel = self.kernel.kernel();
         let mut stats = IbStepStats::default();
+        self.forces_at_half(fluid, dt);
+        self.spread_forces(extra_force);
+        let fluid_step = match self.scheme {
+            IbScheme::Midpoint => self.midpoint_fluid(fluid, dt, bc_next),
+            IbScheme::PaperTwoStep => self.two_step_fluid(fluid, dt, bc_next),
+        };
+        (stats.fluid, stats.fluid_solves) =
+            fluid_step.map_err(|source| IbError::Fluid { step, source })?;
+        self.advance_structures(fluid, dt, step, &mut stats)?;
+        self.steps = step;
+        Ok(stats)
+    }
 
-        // Uⁿ, X^{n+½}, F^{n+½}.
+    /// `Uⁿ = J(Xⁿ)uⁿ`, `X^{n+½}` and the force density `F^{n+½}` of every structure.
+    fn forces_at_half(&mut self, fluid: &FluidSolver, dt: f64) {
+        let kernel = self.kernel.kernel();
         for s in &mut self.structures {
             s.refresh_at_now();
             self.transfer.interpolate(
@@ -362,69 +376,78 @@ impl IbSystem {
             );
             s.half_step_forces(dt);
         }
-        self.spread_forces(extra_force);
+    }
 
-        match self.scheme {
-            IbScheme::Midpoint => {
-                interpolate_at_half(
-                    &self.transfer,
-                    kernel,
-                    &fluid.vel,
-                    &mut self.structures,
-                    HalfSlot::Old,
-                );
-                stats.fluid = fluid
-                    .step(dt, Some(&self.force), bc_next)
-                    .map_err(|source| IbError::Fluid { step, source })?;
-                stats.fluid_solves = 1;
-                interpolate_at_half(
-                    &self.transfer,
-                    kernel,
-                    &fluid.vel,
-                    &mut self.structures,
-                    HalfSlot::New,
-                );
-                for s in &mut self.structures {
-                    for k in 0..s.curve.len() {
-                        let (a, b) = (s.u_mid_old[k], s.u_mid_new[k]);
-                        s.u_mid_new[k] = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-                    }
-                }
-            }
-            IbScheme::PaperTwoStep => {
-                let half = self.half_fluid.as_mut().expect("half-step fluid built");
-                let bc_half = self.bc_half.as_mut().expect("half-step boundary built");
-                average_bc(bc_half, fluid.boundary(), bc_next);
-                // Preliminary substep: a first-order fluid solve n → n+½ from the current state
-                // (set_velocity clears the multistep history, so the scratch takes an Euler
-                // convection step, as the paper's preliminary substep does).
-                half.set_velocity(&fluid.vel);
-                half.set_pressure(&fluid.p);
-                half.step(0.5 * dt, Some(&self.force), bc_half)
-                    .map_err(|source| IbError::Fluid { step, source })?;
-                interpolate_at_half(
-                    &self.transfer,
-                    kernel,
-                    &half.vel,
-                    &mut self.structures,
-                    HalfSlot::New,
-                );
-                // Final substep n → n+1 with the n+½ force.
-                stats.fluid = fluid
-                    .step(dt, Some(&self.force), bc_next)
-                    .map_err(|source| IbError::Fluid { step, source })?;
-                stats.fluid_solves = 2;
+    /// Midpoint: one fluid solve n → n+1 with the n+½ force; the wall velocity is the mean
+    /// of `J(X^{n+½})uⁿ` and `J(X^{n+½})u^{n+1}`.
+    fn midpoint_fluid(
+        &mut self,
+        fluid: &mut FluidSolver,
+        dt: f64,
+        bc_next: &BoundaryConditions,
+    ) -> Result<(StepStats, usize), FluidError> {
+        let kernel = self.kernel.kernel();
+        let old = HalfSlot::Old;
+        interpolate_at_half(
+            &self.transfer,
+            kernel,
+            &fluid.vel,
+            &mut self.structures,
+            old,
+        );
+        let stats = fluid.step(dt, Some(&self.force), bc_next)?;
+        let new = HalfSlot::New;
+        interpolate_at_half(
+            &self.transfer,
+            kernel,
+            &fluid.vel,
+            &mut self.structures,
+            new,
+        );
+        for s in &mut self.structures {
+            for k in 0..s.curve.len() {
+                let (a, b) = (s.u_mid_old[k], s.u_mid_new[k]);
+                s.u_mid_new[k] = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
             }
         }
+        Ok((stats, 1))
+    }
 
-        // X^{n+1}, massive points, history, diagnosis.
-        let bounds = [
-            fluid.grid.x0,
-            fluid.grid.x1(),
-            fluid.grid.y0,
-            fluid.grid.y1(),
-        ];
-        let (px, py) = (fluid.grid.periodic_x, fluid.grid.periodic_y);
+    /// The paper's two substeps: a preliminary first-order fluid solve n → n+½ from the
+    /// current state (`set_velocity` clears the multistep history, so the scratch takes an
+    /// Euler convection step, as the paper's preliminary substep does) gives `u^{n+½}` for
+    /// the wall velocity; then the final substep n → n+1 with the n+½ force.
+    fn two_step_fluid(
+        &mut self,
+        fluid: &mut FluidSolver,
+        dt: f64,
+        bc_next: &BoundaryConditions,
+    ) -> Result<(StepStats, usize), FluidError> {
+        let kernel = self.kernel.kernel();
+        let half = self.half_fluid.as_mut().expect("half-step fluid built");
+        let bc_half = self.bc_half.as_mut().expect("half-step boundary built");
+        average_bc(bc_half, fluid.boundary(), bc_next);
+        half.set_velocity(&fluid.vel);
+        half.set_pressure(&fluid.p);
+        half.step(0.5 * dt, Some(&self.force), bc_half)?;
+        let new = HalfSlot::New;
+        interpolate_at_half(&self.transfer, kernel, &half.vel, &mut self.structures, new);
+        let stats = fluid.step(dt, Some(&self.force), bc_next)?;
+        Ok((stats, 2))
+    }
+
+    /// `X^{n+1} = Xⁿ + Δt U^{n+½}`, the massive points, the velocity history, and the checks
+    /// that every point is finite and inside the domain.
+    fn advance_structures(
+        &mut self,
+        fluid: &FluidSolver,
+        dt: f64,
+        step: usize,
+        stats: &mut IbStepStats,
+    ) -> Result<(), IbError> {
+        let g = &fluid.grid;
+        let bounds = [g.x0, g.x1(), g.y0, g.y1()];
+        let (px, py) = (g.periodic_x, g.periodic_y);
         for s in &mut self.structures {
             for k in 0..s.curve.len() {
                 let u = s.u_mid_new[k];
@@ -442,8 +465,7 @@ impl IbSystem {
             s.has_prev = true;
             check_structure(s, bounds, px, py, step)?;
         }
-        self.steps = step;
-        Ok(stats)
+        Ok(())
     }
 
     /// `force = S(X^{n+½})F^{n+½} + extra`.

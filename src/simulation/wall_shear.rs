@@ -33,8 +33,8 @@ impl WallShearRun {
     /// `None` unless the model has a vessel (a scene computes only what it asks for).
     pub fn new(model: &Model, ib: &IbSystem, wall_index: [usize; 2]) -> Option<Self> {
         let vessel = model.structures.vessel.as_ref()?;
-        let settings = WssSettings::new(model.scene.fluid.viscosity);
-        let window = CycleWindow::last_of(model.steps as f64 * model.dt, model.scene.time.period);
+        let settings = WssSettings::new(model.fluid.viscosity);
+        let window = CycleWindow::last_of(model.steps as f64 * model.dt, model.period);
         let geometry = [&vessel.walls.left, &vessel.walls.right];
         let walls = (0..2)
             .map(|w| {
@@ -158,7 +158,7 @@ impl WallShearRun {
                 ("wss_cycle_max", finite_or_zero(&w.primary.max)),
             ]
         });
-        let curves = super::curve_data(ib);
+        let curves = super::recorder::curve_data(ib);
         let scalars: Vec<(&str, &[f64])> = arrays.iter().map(|(n, v)| (*n, v.as_slice())).collect();
         write_curves_with(&out.join("walls_cycle.vtp"), &curves, &scalars)?;
 

@@ -2,28 +2,10 @@
 //! error against an exact solution. Tests assert the bounds; `ibvessel validate flows` prints
 //! the same numbers as a table.
 
-use crate::analysis::exact::{ExactFlow, Poiseuille, TaylorGreen, Womersley};
+use crate::analysis::exact::{sample_velocity, ExactFlow, Poiseuille, TaylorGreen, Womersley};
 use crate::analysis::norms::{observed_order, velocity_error, VelocityError};
 use crate::fluid::{ConvectionScheme, FluidParams, FluidSolver, SolverParams, ViscousTreatment};
 use crate::grid::{BoundaryConditions, FaceBc, Grid, Side, SideBc, StaggeredVelocity};
-
-/// Samples an exact flow onto the faces of a grid (ghosts are filled by the solver).
-pub fn sample_velocity(grid: &Grid, exact: &dyn ExactFlow, t: f64) -> StaggeredVelocity {
-    let mut vel = StaggeredVelocity::zeros(grid);
-    for j in 0..grid.ny {
-        for i in 0..=grid.nx {
-            let (x, y) = grid.u_face(i, j);
-            vel.u[[j + 1, i + 1]] = exact.velocity(x, y, t).0;
-        }
-    }
-    for j in 0..=grid.ny {
-        for i in 0..grid.nx {
-            let (x, y) = grid.v_face(i, j);
-            vel.v[[j + 1, i + 1]] = exact.velocity(x, y, t).1;
-        }
-    }
-    vel
-}
 
 /// Fills a uniform body force `(fx, fy)` on every face.
 pub fn fill_uniform_force(force: &mut StaggeredVelocity, fx: f64, fy: f64) {

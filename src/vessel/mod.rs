@@ -8,7 +8,7 @@
 
 pub mod centerline;
 pub mod geometry;
-pub mod open;
+
 pub mod regions;
 pub mod shape;
 

@@ -52,6 +52,10 @@ impl LagrangianForce for Bending {
         "bending"
     }
 
+    fn describe(&self) -> String {
+        format!("c_b up to {:.4e} dyn·cm", super::max_of(&self.c_b))
+    }
+
     fn accumulate(&self, curve: &Curve, x: &[[f64; 2]], _xdot: &[[f64; 2]], out: &mut [[f64; 2]]) {
         let ds = &curve.ds;
         for (a, k, b) in Self::triples(curve, x.len()) {

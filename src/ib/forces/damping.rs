@@ -21,6 +21,10 @@ impl LagrangianForce for WallDamping {
         "damping"
     }
 
+    fn describe(&self) -> String {
+        format!("c_r up to {:.4e} dyn·s/cm³", super::max_of(&self.c_r))
+    }
+
     fn accumulate(&self, _curve: &Curve, _x: &[[f64; 2]], xdot: &[[f64; 2]], out: &mut [[f64; 2]]) {
         for ((o, v), c) in out.iter_mut().zip(xdot).zip(&self.c_r) {
             o[0] -= c * v[0];

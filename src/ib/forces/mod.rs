@@ -20,9 +20,12 @@ pub use target::TargetSpring;
 
 use super::curve::Curve;
 use super::stability::{DtLimit, StabilityContext};
+use std::sync::Arc;
 
 pub trait LagrangianForce: Send + Sync {
     fn name(&self) -> &str;
+    /// Its coefficients in one phrase, with units (what `check` prints).
+    fn describe(&self) -> String;
     /// Adds this force density (dyn/cm², force per unit length per unit depth) at positions x
     /// (and velocity xdot) into out.
     fn accumulate(&self, curve: &Curve, x: &[[f64; 2]], xdot: &[[f64; 2]], out: &mut [[f64; 2]]);
@@ -36,19 +39,19 @@ pub trait LagrangianForce: Send + Sync {
 
 /// The elastic and dissipative forces the curve's segments ask for (the penalty mass, which
 /// carries state, is built separately with [`PenaltyMass::from_curve`]).
-pub fn build_forces(curve: &Curve) -> Vec<Box<dyn LagrangianForce>> {
-    let mut out: Vec<Box<dyn LagrangianForce>> = Vec::new();
+pub fn build_forces(curve: &Curve) -> Vec<Arc<dyn LagrangianForce>> {
+    let mut out: Vec<Arc<dyn LagrangianForce>> = Vec::new();
     if let Some(f) = TargetSpring::from_curve(curve) {
-        out.push(Box::new(f));
+        out.push(Arc::new(f));
     }
     if let Some(f) = WallDamping::from_curve(curve) {
-        out.push(Box::new(f));
+        out.push(Arc::new(f));
     }
     if let Some(f) = Bending::from_curve(curve) {
-        out.push(Box::new(f));
+        out.push(Arc::new(f));
     }
     if let Some(f) = Stretching::from_curve(curve) {
-        out.push(Box::new(f));
+        out.push(Arc::new(f));
     }
     out
 }

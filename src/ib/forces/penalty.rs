@@ -106,6 +106,14 @@ impl LagrangianForce for PenaltyMass {
         "penalty"
     }
 
+    fn describe(&self) -> String {
+        format!(
+            "K = {:.3e} dyn/cm³, M up to {:.4e} g/cm²",
+            self.k,
+            super::max_of(&self.mass)
+        )
+    }
+
     fn accumulate(&self, _curve: &Curve, x: &[[f64; 2]], _xdot: &[[f64; 2]], out: &mut [[f64; 2]]) {
         for ((o, (y, p)), &m) in out
             .iter_mut()

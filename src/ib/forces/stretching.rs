@@ -41,6 +41,13 @@ impl LagrangianForce for Stretching {
         "stretching"
     }
 
+    fn describe(&self) -> String {
+        format!(
+            "stretching modulus up to {:.4e} dyn",
+            super::max_of(&self.modulus)
+        )
+    }
+
     fn accumulate(&self, curve: &Curve, x: &[[f64; 2]], _xdot: &[[f64; 2]], out: &mut [[f64; 2]]) {
         let n = x.len();
         for (a, (&t, &l0)) in self.modulus.iter().zip(&self.rest).enumerate() {

@@ -21,6 +21,10 @@ impl LagrangianForce for TargetSpring {
         "target"
     }
 
+    fn describe(&self) -> String {
+        format!("c_s up to {:.4e} dyn/cm³", super::max_of(&self.c_s))
+    }
+
     fn accumulate(&self, curve: &Curve, x: &[[f64; 2]], _xdot: &[[f64; 2]], out: &mut [[f64; 2]]) {
         for (((o, p), z), c) in out.iter_mut().zip(x).zip(&curve.z).zip(&self.c_s) {
             o[0] += c * (z[0] - p[0]);

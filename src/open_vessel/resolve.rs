@@ -2,12 +2,12 @@
 //! (south) sides, the inlet waveform, and each outlet's model with its parameters resolved
 //! (Windkessel fitted if asked) and its state initialised (docs/boundaries.md).
 
+use super::faces::{open_faces, OpenFaces};
 use crate::boundary::{fit_to_waveform, OutletModel, ResistanceOutlet, Waveform, Windkessel};
 use crate::grid::{FaceBc, Grid, SideBc};
-use crate::model::DtLimit;
+use crate::ib::stability::DtLimit;
 use crate::scene::{OpenInletSpec, OutletKind, Scene};
 use crate::units::mmhg_to_dyn;
-use crate::vessel::open::{open_faces, OpenFaces};
 use crate::vessel::VesselLayout;
 use std::ops::Range;
 

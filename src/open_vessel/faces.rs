@@ -16,7 +16,7 @@
 //! end, docs/boundaries.md). The outlets therefore keep the reach from the wall on the lumen
 //! side, and the stub must be at least as wide on the tissue side.
 
-use super::shape::{Side as WallSide, VesselSpec};
+use crate::vessel::shape::{Side as WallSide, VesselSpec};
 use std::ops::Range;
 
 /// Face ranges (indices along x) on the north and south sides.

@@ -1,0 +1,282 @@
+//! The cluster side of `ibvessel sweep`: `--emit-slurm` writes the resolved scenes, a
+//! manifest and a Slurm job array; `--collect` gathers the finished run folders into the same
+//! `sweep.csv` (docs/sweep.md).
+
+use super::*;
+use serde::{Deserialize, Serialize};
+
+/// `DIR/sweep.json`: what `--collect` needs to rebuild the table.
+#[derive(Debug, Serialize, Deserialize)]
+struct Manifest {
+    format: String,
+    /// The scene file as given (`<default>` for the embedded scene).
+    scene: String,
+    /// The `--set` overrides common to all variants.
+    sets: Vec<String>,
+    /// The varied keys, in `--vary` order.
+    keys: Vec<String>,
+    variants: Vec<ManifestVariant>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+struct ManifestVariant {
+    /// Folder and scene file name.
+    name: String,
+    /// One value per key, as typed.
+    values: Vec<String>,
+}
+
+/// The resolved scene for the cluster: `ibvessel run`'s serialisation of the scene, with its
+/// name fixed (the file stem would otherwise become the name) and relative waveform paths made
+/// absolute (they were found beside the original scene or in the working directory).
+pub(super) fn emitted_scene(model: &Model) -> Result<String, String> {
+    let mut scene: Scene = model.scene.clone();
+    scene.name = Some(model.name.clone());
+    let base = Path::new(&model.origin)
+        .parent()
+        .filter(|_| !model.origin.starts_with('<'));
+    if let Some(d) = scene.driving.as_mut() {
+        d.inlet_waveform = absolute_waveform(&d.inlet_waveform, base);
+    }
+    if let Some(f) = scene.feedback.as_mut() {
+        f.pressure_waveform = absolute_waveform(&f.pressure_waveform, base);
+    }
+    toml::to_string(&scene).map_err(|e| format!("the resolved scene could not be written: {e}"))
+}
+
+/// The file [`crate::waveforms::load`] would read, made absolute; a name it would take from
+/// the built-in waveforms stays as it is.
+fn absolute_waveform(name: &str, scene_dir: Option<&Path>) -> String {
+    let given = Path::new(name);
+    if given.is_absolute() {
+        return name.to_string();
+    }
+    let candidates = scene_dir
+        .map(|d| d.join(given))
+        .into_iter()
+        .chain([given.to_path_buf()]);
+    for c in candidates {
+        if c.is_file() {
+            if let Ok(abs) = std::fs::canonicalize(&c) {
+                return abs.display().to_string();
+            }
+        }
+    }
+    name.to_string()
+}
+
+pub(super) fn emit_slurm(
+    dir: &Path,
+    args: &SweepArgs,
+    base: &LoadedScene,
+    keys: &[String],
+    variants: &[Variant],
+    models: &[Model],
+) -> Result<u8, CliError> {
+    if dir.join("sweep.json").exists() {
+        return Err(CliError::input(format!(
+            "{} already holds a sweep (sweep.json); choose another folder or remove it",
+            dir.display()
+        )));
+    }
+    let io = |p: &Path, e: std::io::Error| {
+        CliError::failed(format!("cannot write {}: {e}", p.display()))
+    };
+    let scenes = dir.join("scenes");
+    let logs = dir.join("logs");
+    for d in [&scenes, &logs] {
+        std::fs::create_dir_all(d).map_err(|e| io(d, e))?;
+    }
+    let abs = std::fs::canonicalize(dir).map_err(|e| io(dir, e))?;
+    for (v, m) in variants.iter().zip(models) {
+        let path = scenes.join(format!("{}.toml", v.name));
+        let text = emitted_scene(m).map_err(CliError::failed)?;
+        std::fs::write(&path, text).map_err(|e| io(&path, e))?;
+    }
+    let list: String = variants.iter().map(|v| format!("{}\n", v.name)).collect();
+    let path = dir.join("variants.txt");
+    std::fs::write(&path, list).map_err(|e| io(&path, e))?;
+
+    let binary = match std::env::var_os("IBVESSEL") {
+        Some(b) if !b.is_empty() => PathBuf::from(b),
+        _ => std::env::current_exe()
+            .and_then(std::fs::canonicalize)
+            .map_err(|e| {
+                CliError::failed(format!("cannot find the path of this executable: {e}"))
+            })?,
+    };
+    let path = dir.join("sweep.slurm");
+    let script = slurm_script(&abs, &binary, &base.name, keys, variants.len());
+    std::fs::write(&path, script).map_err(|e| io(&path, e))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let _ = std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755));
+    }
+
+    let manifest = Manifest {
+        format: MANIFEST_FORMAT.into(),
+        scene: base.origin.clone(),
+        sets: args.set.clone(),
+        keys: keys.to_vec(),
+        variants: variants
+            .iter()
+            .map(|v| ManifestVariant {
+                name: v.name.clone(),
+                values: v.values.clone(),
+            })
+            .collect(),
+    };
+    let path = dir.join("sweep.json");
+    let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+    crate::output::write_atomic(&path, json.as_bytes()).map_err(|e| io(&path, e))?;
+    if !args.quiet {
+        eprintln!(
+            "ibvessel sweep: {} scenes in {}; submit with `sbatch {}`, then `ibvessel sweep --collect {}`",
+            variants.len(),
+            scenes.display(),
+            abs.join("sweep.slurm").display(),
+            dir.display()
+        );
+    }
+    Ok(0)
+}
+
+/// A word for bash: single-quoted.
+fn shell_quote(s: &str) -> String {
+    format!("'{}'", s.replace('\'', r"'\''"))
+}
+
+/// The job-array script: task i runs line i + 1 of `variants.txt`.
+fn slurm_script(dir: &Path, binary: &Path, name: &str, keys: &[String], n: usize) -> String {
+    let dir_text = dir.display().to_string();
+    // #SBATCH lines are not shell: a path with blanks or % cannot be given there, and Slurm
+    // then writes its logs into the submission folder.
+    let output = if dir_text.contains(|c: char| c.is_whitespace() || c == '%') {
+        String::new()
+    } else {
+        format!("#SBATCH --output={dir_text}/logs/%A_%a.out\n")
+    };
+    let job = sanitise(&format!("ibvessel-{name}"));
+    format!(
+        r#"#!/bin/bash
+# ibvessel sweep of {name} over {keys}: {n} variants, one Slurm array task each.
+# Written by `ibvessel sweep --emit-slurm`. Submit with `sbatch sweep.slurm`; when the tasks
+# are done, `ibvessel sweep --collect <this folder>` writes sweep.csv. Without Slurm, run a
+# task by hand: SLURM_ARRAY_TASK_ID=0 bash sweep.slurm
+#SBATCH --job-name={job}
+#SBATCH --array=0-{last}
+#SBATCH --ntasks=1
+#SBATCH --cpus-per-task=1
+{output}
+set -u
+sweep_dir={dir}
+default_ibvessel={binary}
+ibvessel="${{IBVESSEL:-$default_ibvessel}}"
+
+task="${{SLURM_ARRAY_TASK_ID:-}}"
+case "$task" in
+    '' | *[!0-9]*)
+        echo "sweep.slurm: SLURM_ARRAY_TASK_ID must be a variant index, 0 to {last} (got '$task')" >&2
+        exit 2
+        ;;
+esac
+variant="$(sed -n "$((10#$task + 1))p" "$sweep_dir/variants.txt")"
+if [ -z "$variant" ]; then
+    echo "sweep.slurm: no variant $task in $sweep_dir/variants.txt" >&2
+    exit 2
+fi
+
+out="$sweep_dir/runs/$variant"
+mkdir -p "$out" || exit 1
+rm -f "$out/summary.json" "$out/exit_code"
+status=0
+"$ibvessel" run "$sweep_dir/scenes/$variant.toml" --out "$out" --quiet \
+    --threads "${{SLURM_CPUS_PER_TASK:-1}}" 2> "$out/run.log" || status=$?
+cat "$out/run.log" >&2
+echo "$status" > "$out/exit_code"
+exit "$status"
+"#,
+        keys = keys.join(", "),
+        last = n.saturating_sub(1),
+        dir = shell_quote(&dir_text),
+        binary = shell_quote(&binary.display().to_string()),
+    )
+}
+
+/// `ibvessel sweep --collect DIR`.
+pub(super) fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
+    let path = dir.join("sweep.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        CliError::input(format!(
+            "{}: cannot read the sweep manifest ({e}); --collect takes the folder given to --emit-slurm",
+            path.display()
+        ))
+    })?;
+    let manifest: Manifest = serde_json::from_str(&text)
+        .map_err(|e| CliError::input(format!("{}: not a sweep manifest: {e}", path.display())))?;
+    if manifest.format != MANIFEST_FORMAT {
+        return Err(CliError::input(format!(
+            "{}: format \"{}\", expected \"{MANIFEST_FORMAT}\"",
+            path.display(),
+            manifest.format
+        )));
+    }
+    for v in &manifest.variants {
+        if v.values.len() != manifest.keys.len() {
+            return Err(CliError::input(format!(
+                "{}: variant {} has {} values for {} keys",
+                path.display(),
+                v.name,
+                v.values.len(),
+                manifest.keys.len()
+            )));
+        }
+        if v.name.is_empty() || v.name.contains(['/', '\\']) || v.name == "." || v.name == ".." {
+            return Err(CliError::input(format!(
+                "{}: \"{}\" is not a variant folder name",
+                path.display(),
+                v.name
+            )));
+        }
+    }
+    let rows: Vec<Row> = manifest
+        .variants
+        .iter()
+        .map(|v| {
+            let run = dir.join("runs").join(&v.name);
+            let (status, summary) = collected(&run);
+            if status != Status::Ok && !quiet {
+                eprintln!("ibvessel sweep: {}: {}", v.name, status.as_str());
+            }
+            Row {
+                values: v.values.clone(),
+                status,
+                summary,
+                dir: format!("runs/{}", v.name),
+            }
+        })
+        .collect();
+    finish(&dir.join("sweep.csv"), &manifest.keys, &rows, quiet)
+}
+
+/// The outcome of one task from what it left in its folder.
+fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
+    if let Ok(text) = std::fs::read_to_string(run.join("summary.json")) {
+        return match serde_json::from_str(&text) {
+            Ok(summary) => (Status::Ok, Some(summary)),
+            Err(_) => (Status::Failed, None),
+        };
+    }
+    match std::fs::read_to_string(run.join("exit_code")) {
+        Err(_) => (Status::Missing, None),
+        Ok(_) => {
+            let log = std::fs::read_to_string(run.join("run.log")).unwrap_or_default();
+            if log.contains(UNSTABLE_MARKER) {
+                (Status::Unstable, None)
+            } else {
+                (Status::Failed, None)
+            }
+        }
+    }
+}

@@ -1,0 +1,207 @@
+//! The scene's numerical settings mapped to the solvers' runtime types, in one place: the
+//! `From` impls from scene enums, and the parameter structs the run builds its solvers from.
+
+use crate::analysis::exact::{ExactFlow, Poiseuille, TaylorGreen, Womersley};
+use crate::fluid::{ConvectionScheme, FluidParams, PressureSolver, SolverParams, ViscousTreatment};
+use crate::grid::Grid;
+use crate::ib::{IbScheme, KernelKind};
+use crate::scene::{
+    Axis, ConvectionSpec, ExactSpec, IbSchemeSpec, InitialSpec, PressureSolverKind, Scene,
+    ViscousSpec,
+};
+
+impl From<ViscousSpec> for ViscousTreatment {
+    fn from(v: ViscousSpec) -> Self {
+        match v {
+            ViscousSpec::Explicit => ViscousTreatment::Explicit,
+            ViscousSpec::CrankNicolson => ViscousTreatment::CrankNicolson,
+        }
+    }
+}
+
+impl From<PressureSolverKind> for PressureSolver {
+    fn from(p: PressureSolverKind) -> Self {
+        match p {
+            PressureSolverKind::Multigrid => PressureSolver::Multigrid,
+            PressureSolverKind::Fft => PressureSolver::Fft,
+        }
+    }
+}
+
+impl From<IbSchemeSpec> for IbScheme {
+    fn from(s: IbSchemeSpec) -> Self {
+        match s {
+            IbSchemeSpec::Midpoint => IbScheme::Midpoint,
+            IbSchemeSpec::PaperTwoStep => IbScheme::PaperTwoStep,
+        }
+    }
+}
+
+/// `None` when convection is off.
+pub fn convection_scheme(c: ConvectionSpec) -> Option<ConvectionScheme> {
+    match c {
+        ConvectionSpec::Off => None,
+        ConvectionSpec::Upwind => Some(ConvectionScheme::Upwind),
+        ConvectionSpec::Centered => Some(ConvectionScheme::Centered),
+    }
+}
+
+pub fn fluid_params(scene: &Scene) -> FluidParams {
+    let f = &scene.fluid;
+    FluidParams {
+        density: f.density,
+        viscosity: f.viscosity,
+        convection: convection_scheme(f.convection),
+        viscous: f.viscous.into(),
+    }
+}
+
+pub fn solver_params(scene: &Scene) -> SolverParams {
+    let s = &scene.solver;
+    SolverParams {
+        pressure: s.pressure.into(),
+        tolerance: s.tolerance,
+        max_cycles: s.max_cycles,
+        pre_sweeps: s.pre_sweeps,
+        post_sweeps: s.post_sweeps,
+    }
+}
+
+/// How the immersed curves couple to the fluid.
+#[derive(Clone, Debug)]
+pub struct IbParams {
+    pub kernel: KernelKind,
+    pub scheme: IbScheme,
+    /// The penalty stiffness K of massive points (dyn/cm³).
+    pub penalty_stiffness: f64,
+}
+
+impl IbParams {
+    pub fn from_scene(scene: &Scene) -> Self {
+        let spec = scene.ib.clone().unwrap_or_default();
+        IbParams {
+            kernel: spec.kernel,
+            scheme: spec.scheme.into(),
+            penalty_stiffness: penalty_stiffness(scene),
+        }
+    }
+}
+
+/// The penalty stiffness K: the scene's, or `0.01 g/cm² / dt²` (docs/model.md A5).
+pub fn penalty_stiffness(scene: &Scene) -> f64 {
+    scene
+        .ib
+        .as_ref()
+        .and_then(|ib| ib.penalty_stiffness)
+        .unwrap_or(0.01 / (scene.time.dt * scene.time.dt))
+}
+
+/// What a run writes, and how often.
+#[derive(Clone, Debug)]
+pub struct OutputPlan {
+    /// Write field snapshots at all.
+    pub fields: bool,
+    /// Simulated seconds between snapshots; ≤ 0: only the final state.
+    pub fields_every: f64,
+    /// Steps between `series.csv` rows.
+    pub series_every: usize,
+}
+
+impl OutputPlan {
+    pub fn from_scene(scene: &Scene) -> Self {
+        let o = &scene.output;
+        OutputPlan {
+            fields: o.fields,
+            fields_every: o.fields_every,
+            series_every: o.series_every,
+        }
+    }
+}
+
+/// The exact solution a verification scene names, built once; `mask` says where its error
+/// is measured (Womersley: inside the channel only).
+#[derive(Clone, Debug)]
+pub enum ExactSolution {
+    TaylorGreen(TaylorGreen),
+    Poiseuille(Poiseuille),
+    Womersley(Womersley),
+}
+
+impl ExactSolution {
+    pub fn from_scene(scene: &Scene, g: &Grid) -> Option<Self> {
+        let (rho, mu) = (scene.fluid.density, scene.fluid.viscosity);
+        scene.exact.as_ref().map(|e| match e {
+            ExactSpec::TaylorGreen { amplitude, waves } => {
+                ExactSolution::TaylorGreen(TaylorGreen::new(
+                    *amplitude,
+                    *waves,
+                    [g.x0, g.x1()],
+                    [g.y0, g.y1()],
+                    mu / rho,
+                    rho,
+                ))
+            }
+            ExactSpec::Poiseuille {
+                centerline_velocity,
+                across,
+            } => {
+                let (lo, hi) = match across {
+                    Axis::X => (g.x0, g.x1()),
+                    Axis::Y => (g.y0, g.y1()),
+                };
+                ExactSolution::Poiseuille(Poiseuille {
+                    lo,
+                    hi,
+                    centerline: *centerline_velocity,
+                    walls_across_x: *across == Axis::X,
+                    mu,
+                })
+            }
+            ExactSpec::Womersley {
+                radius,
+                amplitude,
+                frequency,
+            } => ExactSolution::Womersley(Womersley {
+                radius: *radius,
+                center: 0.5 * (g.x0 + g.x1()),
+                amplitude: *amplitude,
+                omega: 2.0 * std::f64::consts::PI * frequency,
+                rho,
+                mu,
+            }),
+        })
+    }
+
+    pub fn flow(&self) -> &dyn ExactFlow {
+        match self {
+            ExactSolution::TaylorGreen(f) => f,
+            ExactSolution::Poiseuille(f) => f,
+            ExactSolution::Womersley(f) => f,
+        }
+    }
+
+    /// Whether the error is measured at (x, y).
+    pub fn measured_at(&self, x: f64, _y: f64) -> bool {
+        match self {
+            ExactSolution::Womersley(w) => (x - w.center).abs() <= w.radius,
+            _ => true,
+        }
+    }
+}
+
+/// The initial velocity field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InitialCondition {
+    Rest,
+    /// The exact solution at t = 0.
+    Exact,
+}
+
+impl From<InitialSpec> for InitialCondition {
+    fn from(i: InitialSpec) -> Self {
+        match i {
+            InitialSpec::Rest => InitialCondition::Rest,
+            InitialSpec::Exact => InitialCondition::Exact,
+        }
+    }
+}

@@ -1,0 +1,192 @@
+//! The immersed curves' forces, built once per curve: the run's IB system takes these very
+//! objects, and `check` describes them and their limits.
+
+use std::sync::Arc;
+
+use super::effects::Effect;
+use crate::grid::Grid;
+use crate::ib::forces::{build_forces, LagrangianForce, PenaltyMass};
+use crate::ib::stability::{DtLimit, StabilityContext};
+use crate::ib::KernelKind;
+use crate::structures::Structures;
+
+/// One force of one curve.
+#[derive(Clone)]
+pub enum WallForce {
+    Elastic(Arc<dyn LagrangianForce>),
+    /// The massive points (pIB); carries the initial state Y⁰, V⁰.
+    PenaltyMass(PenaltyMass),
+}
+
+impl std::fmt::Debug for WallForce {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}({})", self.name(), self.describe())
+    }
+}
+
+impl WallForce {
+    /// `target`, `damping`, `bending`, `stretching`, `penalty mass`.
+    pub fn name(&self) -> &str {
+        match self {
+            WallForce::Elastic(f) => f.name(),
+            WallForce::PenaltyMass(_) => "penalty mass",
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            WallForce::Elastic(f) => f.describe(),
+            WallForce::PenaltyMass(p) => p.describe(),
+        }
+    }
+
+    pub fn dt_limit(&self, ctx: &StabilityContext) -> Option<DtLimit> {
+        match self {
+            WallForce::Elastic(f) => f.dt_limit(ctx),
+            WallForce::PenaltyMass(p) => p.dt_limit(ctx),
+        }
+    }
+
+    /// Oscillatory forces add their stiffnesses on the same points; damping does not.
+    pub fn is_oscillatory(&self) -> bool {
+        self.name() != "damping"
+    }
+}
+
+/// A force on an immersed curve, with the time-step limit it imposes on an explicit scheme.
+#[derive(Clone, Debug)]
+pub struct StructureEffect {
+    /// Index of the curve in `Model::structures.curves`.
+    pub curve: usize,
+    /// The curve's name.
+    pub structure: String,
+    pub force: WallForce,
+    /// What the force's explicit limit depends on.
+    pub context: StabilityContext,
+    /// The curve: points, spacing, kernel.
+    pub detail: String,
+    /// The speed the curve's initial strain can drive (cm/s), an upper estimate: the largest
+    /// initial force density over √(k m_f) for each force of stiffness k, m_f = ρ × kernel
+    /// width. Only the run's blow-up test reads it.
+    pub initial_speed: f64,
+}
+
+impl StructureEffect {
+    pub fn limit(&self) -> Option<DtLimit> {
+        self.force.dt_limit(&self.context)
+    }
+}
+
+/// One effect per force present on each curve, with the limit the IB estimates give.
+pub fn structure_effects(
+    density: f64,
+    kernel: KernelKind,
+    penalty_k: f64,
+    grid: &Grid,
+    s: &Structures,
+) -> Vec<Effect> {
+    let kernel = kernel.kernel();
+    let mut out = Vec::new();
+    for (index, curve) in s.curves.iter().enumerate() {
+        let context = StabilityContext {
+            density,
+            h: grid.h(),
+            kernel_support: kernel.support(),
+            ds_min: curve.ds_min(),
+        };
+        let tethered = curve.tethered_points().len();
+        let detail = format!(
+            "{} points{}, ds ≥ {:.3e} cm, {} kernel",
+            curve.len(),
+            if tethered > 0 {
+                format!(" ({tethered} tethered at their reference positions)")
+            } else {
+                String::new()
+            },
+            context.ds_min,
+            kernel.name()
+        );
+        let mut forces: Vec<WallForce> = build_forces(curve)
+            .into_iter()
+            .map(WallForce::Elastic)
+            .collect();
+        let fluid_mass = density * kernel.support() as f64 * grid.h();
+        let initial_speed = initial_speed(curve, &forces, &context, fluid_mass);
+        if let Some(p) = PenaltyMass::from_curve(curve, penalty_k) {
+            forces.push(WallForce::PenaltyMass(p));
+        }
+        for force in forces {
+            out.push(Effect::Structure(StructureEffect {
+                curve: index,
+                structure: curve.name.clone(),
+                force,
+                context,
+                detail: detail.clone(),
+                initial_speed,
+            }));
+        }
+    }
+    out
+}
+
+/// A force of stiffness k moves the fluid within the kernel's reach (mass m_f) at up to
+/// |F|/(m_f ω) with ω = √(k/m_f) = 2/dt_limit: that bounds the speed the initial strain can
+/// drive. Dissipative and limit-free forces add nothing.
+fn initial_speed(
+    curve: &crate::ib::curve::Curve,
+    forces: &[WallForce],
+    ctx: &StabilityContext,
+    fluid_mass: f64,
+) -> f64 {
+    let rest = vec![[0.0; 2]; curve.len()];
+    let mut force = vec![[0.0; 2]; curve.len()];
+    forces
+        .iter()
+        .filter_map(|f| {
+            let WallForce::Elastic(f) = f else {
+                return None;
+            };
+            let limit = f.dt_limit(ctx)?;
+            force.fill([0.0; 2]);
+            f.accumulate(curve, &curve.x, &rest, &mut force);
+            let peak = force.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+            Some(peak * limit.dt / (2.0 * fluid_mass))
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Per curve with more than one oscillatory force, the combined explicit limit
+/// `2/√(Σ ωᵢ²)` (forces acting on the same points add their stiffnesses; docs/model.md A10).
+/// `check` shows it beside the per-force limits; it is an estimate, not part of the binding
+/// limit (the measured per-force limits are what the 2×/½× tests hold).
+pub fn combined_limits(effects: &[Effect]) -> Vec<DtLimit> {
+    let mut out = Vec::new();
+    let curves = effects.iter().filter_map(|e| match e {
+        Effect::Structure(s) => Some((s.curve, &s.structure)),
+        _ => None,
+    });
+    let mut seen = Vec::new();
+    for (curve, name) in curves {
+        if seen.contains(&curve) {
+            continue;
+        }
+        seen.push(curve);
+        let osc: Vec<f64> = effects
+            .iter()
+            .filter_map(|e| match e {
+                Effect::Structure(s) if s.curve == curve && s.force.is_oscillatory() => {
+                    s.limit().map(|l| l.dt)
+                }
+                _ => None,
+            })
+            .collect();
+        if osc.len() > 1 {
+            let w2: f64 = osc.iter().map(|dt| (2.0 / dt).powi(2)).sum();
+            out.push(DtLimit {
+                dt: 2.0 / w2.sqrt(),
+                reason: format!("{name}: combined oscillatory forces, dt < 2/√(Σ ωᵢ²)"),
+            });
+        }
+    }
+    out
+}

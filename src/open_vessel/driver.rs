@@ -1,0 +1,238 @@
+//! The open vessel at run time: inlet face velocities from the waveform, outlet pressures
+//! from each outlet's model with the flux of the previous step (explicit coupling), the
+//! exterior held at zero pressure, optional backflow stabilisation, and the vessel
+//! diagnostics — the same `VESSEL_COLUMNS` as the periodic box plus per-outlet columns.
+
+use super::OpenVessel;
+use crate::boundary::stabilise_backflow;
+use crate::diagnostics::cycle::VesselSample;
+use crate::diagnostics::probes::{mean_pressure, mean_pressure_union, v_at};
+use crate::diagnostics::vessel::{lumen_area, mid_crossings, VesselRow, VESSEL_COLUMNS};
+use crate::fluid::FluidSolver;
+use crate::grid::{BoundaryConditions, Grid};
+use crate::ib::IbSystem;
+use crate::scenario::ScenarioDriver;
+use crate::scene::OutletKind;
+use crate::units::dyn_to_mmhg;
+use ndarray::Array2;
+use std::fmt::Write as _;
+use std::ops::Range;
+
+/// The open vessel's state during a run: its resolved objects (cloned from the model, the
+/// outlet models carry their state) and the scratch the boundary fill reuses.
+pub struct OpenDriver {
+    setup: OpenVessel,
+    /// Outward normal velocity of each face of one side (scratch of `fill_boundary`).
+    u_n: Vec<f64>,
+    /// Inlet face speeds (scratch of `fill_boundary`).
+    scratch: Vec<f64>,
+    /// Outflow of each outlet measured at the last sample (scratch of `sample`).
+    q_outs: Vec<f64>,
+    reference_mid: [f64; 2],
+    samples: Vec<VesselSample>,
+}
+
+/// Outward normal velocity on south-side face i (v at the boundary row j = 1 points along +y,
+/// the outward normal along −y).
+fn south_out(v: &Array2<f64>, i: usize) -> f64 {
+    -v[[1, i + 1]]
+}
+
+fn north_out(grid: &Grid, v: &Array2<f64>, i: usize) -> f64 {
+    v[[grid.ny + 1, i + 1]]
+}
+
+fn south_flux(grid: &Grid, v: &Array2<f64>, faces: Range<usize>) -> f64 {
+    faces.map(|i| south_out(v, i)).sum::<f64>() * grid.hx
+}
+
+impl OpenDriver {
+    /// `rows`: how many series rows the run will write (the samples are kept for each).
+    pub fn new(setup: &OpenVessel, nx: usize, rows: usize) -> Self {
+        let mid = setup.vessel.regions.mid;
+        OpenDriver {
+            u_n: vec![0.0; nx],
+            scratch: vec![0.0; setup.boundary.faces.inlet.len()],
+            q_outs: vec![0.0; setup.boundary.outlets.len()],
+            reference_mid: [mid.x_left, mid.x_right],
+            samples: Vec::with_capacity(rows),
+            setup: setup.clone(),
+        }
+    }
+
+    fn row(&self, fluid: &FluidSolver, walls: [&[[f64; 2]]; 2], t: f64) -> VesselRow {
+        let g = &fluid.grid;
+        let v = &fluid.vel.v;
+        let s = &self.setup;
+        let r = &s.vessel.regions;
+        let (up_c, dw_c) = (r.up.rect.center(), r.dw.rect.center());
+        let [xl, xr] = mid_crossings(&s.vessel, walls);
+        let transmural =
+            mean_pressure(g, &fluid.p, &r.probe_in) - mean_pressure_union(g, &fluid.p, &r.probe_ex);
+        let q_up = -s
+            .inlet
+            .faces
+            .clone()
+            .map(|i| north_out(g, v, i))
+            .sum::<f64>()
+            * g.hx;
+        let p_target = s.pressure.as_ref().map_or(0.0, |p| p.value(t));
+        let l = s.vessel.spec.domain_length;
+        VesselRow {
+            diameter: xr - xl,
+            p_transmural: dyn_to_mmhg(transmural),
+            p_target: dyn_to_mmhg(p_target),
+            // Centre of the upper anchor's lumen, against the prescribed inlet centre speed.
+            v_up: v_at(g, v, up_c[0], up_c[1]),
+            v_up_target: -s.inlet.center.value(t),
+            v_dw: v_at(g, v, dw_c[0], dw_c[1]),
+            // The outlet prescribes a pressure, not a velocity.
+            v_dw_target: f64::NAN,
+            q_up,
+            q_dw: self.q_outs.iter().sum(),
+            v_mid: v_at(g, v, 0.5 * (xl + xr), r.mid.y),
+            wall_disp_mid: 0.5 * ((xr - self.reference_mid[1]) - (xl - self.reference_mid[0])),
+            lumen_area: lumen_area(walls[1], 0.0, l) - lumen_area(walls[0], 0.0, l),
+        }
+    }
+
+    /// The per-outlet columns (flux, mean face pressure, distal pressure) and the exterior's
+    /// flux, each preceded by a comma.
+    fn write_outlets(&self, fluid: &FluidSolver, out: &mut String) {
+        let g = &fluid.grid;
+        let v = &fluid.vel.v;
+        let faces = &self.setup.boundary.faces;
+        for (o, q) in self.setup.boundary.outlets.iter().zip(&self.q_outs) {
+            // Mean boundary pressure over the outlet's faces: the face value between the first
+            // cell and its ghost (which carry the prescribed value, traction part included).
+            let p_face = o
+                .faces
+                .clone()
+                .map(|i| 0.5 * (fluid.p[[0, i + 1]] + fluid.p[[1, i + 1]]))
+                .sum::<f64>()
+                / o.faces.len().max(1) as f64;
+            let _ = write!(out, ",{q:.6e},{:.6e}", dyn_to_mmhg(p_face));
+            if let Some(pd) = o.model.distal_pressure() {
+                let _ = write!(out, ",{:.6e}", dyn_to_mmhg(pd));
+            }
+        }
+        let q_exterior = faces
+            .exterior_north
+            .iter()
+            .flat_map(|r| r.clone())
+            .map(|i| north_out(g, v, i))
+            .sum::<f64>()
+            * g.hx
+            + faces
+                .exterior_south
+                .iter()
+                .map(|r| south_flux(g, v, r.clone()))
+                .sum::<f64>();
+        let _ = write!(out, ",{q_exterior:.6e}");
+    }
+}
+
+impl ScenarioDriver for OpenDriver {
+    /// Inlet velocities, outlet and exterior pressures, and the backflow stabilisation on
+    /// the faces that ask for it.
+    fn fill_boundary(
+        &mut self,
+        t: f64,
+        grid: &Grid,
+        v: Option<&Array2<f64>>,
+        bc: &mut BoundaryConditions,
+    ) {
+        let s = &self.setup;
+        s.inlet.speeds(t, &mut self.scratch);
+        for (k, speed) in s.inlet.faces.clone().zip(&self.scratch) {
+            // North side: the downstream direction is −y.
+            bc.north.normal_velocity[k] = -speed;
+        }
+        for o in &s.boundary.outlets {
+            bc.south.pressure[o.faces.clone()].fill(o.model.pressure(t));
+        }
+        for r in &s.boundary.faces.exterior_north {
+            bc.north.pressure[r.clone()].fill(0.0);
+        }
+        for r in &s.boundary.faces.exterior_south {
+            bc.south.pressure[r.clone()].fill(0.0);
+        }
+        let Some(v) = v else { return };
+        let (rho, mu, h) = (s.density, s.viscosity, grid.hy);
+        for (i, u) in self.u_n.iter_mut().enumerate() {
+            *u = south_out(v, i);
+        }
+        stabilise_backflow(&s.beta_south, &self.u_n, rho, mu, h, &mut bc.south);
+        for (i, u) in self.u_n.iter_mut().enumerate() {
+            *u = north_out(grid, v, i);
+        }
+        stabilise_backflow(&s.beta_north, &self.u_n, rho, mu, h, &mut bc.north);
+    }
+
+    /// The first outlet's pressure inside the lumen, 0 in the tissue (the wall is preloaded
+    /// to hold the jump, `wall.initial_pressure`), so the first step sees no impulse.
+    fn initial_pressure(&self, grid: &Grid) -> Option<Array2<f64>> {
+        let s = &self.setup;
+        let p0 = s
+            .boundary
+            .outlets
+            .first()
+            .map_or(0.0, |o| o.model.pressure(0.0));
+        let mut p = grid.cell_array();
+        let spec = &s.vessel.spec;
+        for j in 0..grid.ny {
+            let y = grid.y0 + (j as f64 + 0.5) * grid.hy;
+            let (l, r) = (
+                spec.wall_x(crate::vessel::Side::Left, y),
+                spec.wall_x(crate::vessel::Side::Right, y),
+            );
+            for i in 0..grid.nx {
+                let x = grid.x0 + (i as f64 + 0.5) * grid.hx;
+                if x > l && x < r {
+                    p[[j + 1, i + 1]] = p0;
+                }
+            }
+        }
+        Some(p)
+    }
+
+    /// Measures each outlet's flux and advances its model.
+    fn after_step(&mut self, fluid: &FluidSolver, _t: f64, dt: f64) {
+        let g = &fluid.grid;
+        for o in self.setup.boundary.outlets.iter_mut() {
+            let q = south_flux(g, &fluid.vel.v, o.faces.clone());
+            o.model.advance(q, dt);
+        }
+    }
+
+    fn columns(&self) -> String {
+        let mut cols = format!(",{VESSEL_COLUMNS}");
+        for o in &self.setup.boundary.outlets {
+            let _ = write!(cols, ",q_out_{0},p_out_{0}", o.name);
+            if o.kind == OutletKind::Windkessel {
+                let _ = write!(cols, ",pd_out_{}", o.name);
+            }
+        }
+        cols.push_str(",q_exterior");
+        cols
+    }
+
+    fn sample(&mut self, fluid: &mut FluidSolver, ib: Option<&IbSystem>, t: f64, out: &mut String) {
+        let Some(ib) = ib else { return };
+        fluid.fill_velocity_ghosts();
+        let g = &fluid.grid;
+        for (q, o) in self.q_outs.iter_mut().zip(&self.setup.boundary.outlets) {
+            *q = south_flux(g, &fluid.vel.v, o.faces.clone());
+        }
+        let [l, r] = self.setup.wall_index;
+        let walls = [&ib.structures[l].curve.x[..], &ib.structures[r].curve.x[..]];
+        let row = self.row(fluid, walls, t);
+        row.write_csv(out);
+        self.write_outlets(fluid, out);
+        self.samples.push(row.cycle_sample(t));
+    }
+
+    fn cycle_samples(&self) -> Option<&[VesselSample]> {
+        Some(&self.samples)
+    }
+}

@@ -1,0 +1,265 @@
+//! What a run records, called after each step: `series.csv` rows, field and wall snapshots,
+//! the wall shear stress, and the solver statistics the summary reports.
+
+use super::step::Simulation;
+use super::wall_shear::WallShearRun;
+use super::RunError;
+use crate::analysis::norms::velocity_error;
+use crate::fluid::{max_divergence, FluidSolver, StepStats};
+use crate::ib::IbSystem;
+use crate::model::{ExactSolution, Model};
+use crate::output::fields::cell_fields;
+use crate::output::pvd::PvdSeries;
+use crate::output::vtk::write_rectilinear;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The base columns of `series.csv` (units in docs/outputs.md); the scenario's and the closed
+/// curves' areas follow.
+pub const BASE_COLUMNS: &str = "t,kinetic_energy,max_velocity,max_divergence,pressure_cycles,helmholtz_cycles,rel_l2_error,pressure_residual,pressure_converged,helmholtz_residual,helmholtz_converged";
+
+/// Solves that stopped at their cycle limit before reaching the tolerance.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct UnconvergedSolves {
+    pub pressure: usize,
+    pub helmholtz: usize,
+    /// The first step with an unconverged solve.
+    pub first_step: Option<usize>,
+}
+
+pub struct Recorder {
+    out: PathBuf,
+    series: std::io::BufWriter<std::fs::File>,
+    /// One series row, reused.
+    row: String,
+    fields: PvdSeries,
+    walls: PvdSeries,
+    next_output: f64,
+    wss: Option<WallShearRun>,
+    /// Closed free curves (not the vessel walls, which close through the wrap): their
+    /// enclosed area, the IB method's volume-conservation diagnostic.
+    area_curves: Vec<usize>,
+    pub max_divergence: f64,
+    pub last_error: Option<f64>,
+    pub unconverged: UnconvergedSolves,
+}
+
+impl Recorder {
+    /// Opens `series.csv` in `out` (which must exist) and writes its header.
+    pub fn new(model: &Model, sim: &Simulation, out: &Path) -> Result<Self, RunError> {
+        let mut series = std::io::BufWriter::new(std::fs::File::create(out.join("series.csv"))?);
+        let wall_index = model.wall_index();
+        let wss = match (wall_index, &sim.ib) {
+            (Some(w), Some(ib)) => WallShearRun::new(model, ib, w),
+            _ => None,
+        };
+        let area_curves: Vec<usize> = match (&sim.ib, wall_index) {
+            (Some(ib), None) => (0..ib.structures.len())
+                .filter(|&k| {
+                    let c = &ib.structures[k].curve;
+                    c.closed && c.wrap_shift == [0.0, 0.0]
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        let mut header = format!("{BASE_COLUMNS}{}", sim.driver.columns());
+        if let Some(ib) = &sim.ib {
+            for &k in &area_curves {
+                let _ = write!(header, ",area_{}", ib.structures[k].curve.name);
+            }
+        }
+        writeln!(series, "{header}")?;
+        Ok(Recorder {
+            out: out.to_path_buf(),
+            series,
+            row: String::with_capacity(4 * header.len()),
+            fields: PvdSeries::new(out.join("fields.pvd")),
+            walls: PvdSeries::new(out.join("walls.pvd")),
+            next_output: if model.output.fields_every > 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            },
+            wss,
+            area_curves,
+            max_divergence: 0.0,
+            last_error: None,
+            unconverged: UnconvergedSolves::default(),
+        })
+    }
+
+    /// Records the state after `sim.step` steps: a snapshot when one is due, a series row
+    /// when one is due.
+    pub fn record(&mut self, sim: &mut Simulation) -> Result<(), RunError> {
+        let model = sim.model;
+        let (step, t) = (sim.step, sim.time());
+        if step > 0 {
+            self.count_unconverged(step, &sim.last_stats);
+        }
+        let plan = &model.output;
+        if plan.fields && t >= self.next_output - 1e-12 * model.dt.max(1e-300) {
+            self.snapshot(sim, t)?;
+            self.next_output += plan.fields_every;
+        }
+        if step % plan.series_every == 0 || step == model.steps {
+            self.series_row(sim, step, t)?;
+        }
+        Ok(())
+    }
+
+    /// The field and wall snapshot of the current state.
+    pub fn snapshot(&mut self, sim: &mut Simulation, t: f64) -> Result<(), RunError> {
+        write_fields(&mut sim.fluid, &self.out, &mut self.fields, t)?;
+        if let Some(ib) = &sim.ib {
+            let extra = self.wss.as_mut().map(|w| {
+                w.evaluate(sim.step, &mut sim.fluid, ib);
+                w.snapshot_arrays(ib)
+            });
+            write_walls(ib, &self.out, &mut self.walls, t, extra.as_deref())?;
+        }
+        Ok(())
+    }
+
+    fn series_row(&mut self, sim: &mut Simulation, step: usize, t: f64) -> Result<(), RunError> {
+        let model = sim.model;
+        let fluid = &sim.fluid;
+        let div = max_divergence(&model.grid, &fluid.vel.u, &fluid.vel.v);
+        // The initial field need not be solenoidal; what a run leaves matters.
+        if step > 0 {
+            self.max_divergence = self.max_divergence.max(div);
+        }
+        self.last_error = model.exact.as_ref().map(|e| exact_error(fluid, e, t));
+        let s = &sim.last_stats;
+        let row = &mut self.row;
+        row.clear();
+        let _ = write!(
+            row,
+            "{t:.9e},{:.9e},{:.9e},{div:.6e},{},{},",
+            kinetic_energy(fluid),
+            fluid.vel.max_abs(),
+            s.pressure_cycles,
+            s.helmholtz_cycles[0] + s.helmholtz_cycles[1],
+        );
+        if let Some(e) = self.last_error {
+            let _ = write!(row, "{e:.6e}");
+        }
+        let _ = write!(
+            row,
+            ",{:.3e},{},{:.3e},{}",
+            s.pressure_residual,
+            u8::from(s.pressure_converged),
+            s.helmholtz_residual[0].max(s.helmholtz_residual[1]),
+            u8::from(s.helmholtz_converged),
+        );
+        sim.driver.sample(&mut sim.fluid, sim.ib.as_ref(), t, row);
+        if let Some(ib) = &sim.ib {
+            for &k in &self.area_curves {
+                let c = &ib.structures[k].curve;
+                let _ = write!(row, ",{:.12e}", c.enclosed_area(&c.x).abs());
+            }
+            if let Some(w) = self.wss.as_mut() {
+                w.evaluate(step, &mut sim.fluid, ib);
+                w.accumulate(t);
+            }
+        }
+        row.push('\n');
+        // One write per row: the file holds whole rows up to the buffer's last flush.
+        self.series.write_all(row.as_bytes())?;
+        Ok(())
+    }
+
+    fn count_unconverged(&mut self, step: usize, s: &StepStats) {
+        let u = &mut self.unconverged;
+        let (p, h) = (!s.pressure_converged, !s.helmholtz_converged);
+        u.pressure += usize::from(p);
+        u.helmholtz += usize::from(h);
+        if (p || h) && u.first_step.is_none() {
+            u.first_step = Some(step);
+        }
+    }
+
+    /// Flushes `series.csv` (also when the run stops early).
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.series.flush()
+    }
+
+    /// After the last step: the final snapshot when snapshots are not periodic, and the
+    /// wall-shear outputs; returns the summary's `wall_shear_stress` object, if any.
+    pub fn finish(&mut self, sim: &mut Simulation) -> Result<Option<serde_json::Value>, RunError> {
+        let model = sim.model;
+        if model.output.fields && model.output.fields_every <= 0.0 {
+            let t = model.steps as f64 * model.dt;
+            self.snapshot(sim, t)?;
+        }
+        self.flush()?;
+        match (&self.wss, &sim.ib) {
+            (Some(w), Some(ib)) => Ok(Some(w.finish(ib, &self.out)?)),
+            _ => Ok(None),
+        }
+    }
+}
+
+fn exact_error(fluid: &FluidSolver, e: &ExactSolution, t: f64) -> f64 {
+    let mask = |x: f64, y: f64| e.measured_at(x, y);
+    velocity_error(&fluid.grid, &fluid.vel.u, &fluid.vel.v, e.flow(), t, &mask).relative_l2()
+}
+
+fn kinetic_energy(fluid: &FluidSolver) -> f64 {
+    let g = &fluid.grid;
+    let rho = fluid.params.density;
+    let interior = ndarray::s![1..=g.ny, 1..=g.nx];
+    let su: f64 = fluid.vel.u.slice(interior).iter().map(|x| x * x).sum();
+    let sv: f64 = fluid.vel.v.slice(interior).iter().map(|x| x * x).sum();
+    0.5 * rho * (su + sv) * g.cell_area()
+}
+
+fn write_fields(
+    fluid: &mut FluidSolver,
+    out: &Path,
+    pvd: &mut PvdSeries,
+    t: f64,
+) -> Result<(), RunError> {
+    fluid.fill_velocity_ghosts();
+    let name = format!("fields_{:06}.vtr", pvd.len());
+    let arrays = cell_fields(&fluid.grid, &fluid.vel.u, &fluid.vel.v, &fluid.p);
+    write_rectilinear(&out.join(&name), &fluid.grid, arrays)?;
+    pvd.push(t, &name)?;
+    Ok(())
+}
+
+/// The immersed curves as the VTK writer takes them (a curve closed through the periodic
+/// wrap is written open: its closing link would cross the domain).
+pub(crate) fn curve_data(ib: &IbSystem) -> Vec<crate::output::curves::CurveData<'_>> {
+    ib.structures
+        .iter()
+        .map(|s| crate::output::curves::CurveData {
+            name: &s.curve.name,
+            points: &s.curve.x,
+            reference: &s.curve.z,
+            force: s.last_force(),
+            closed: s.curve.closed && s.curve.wrap_shift == [0.0, 0.0],
+        })
+        .collect()
+}
+
+/// Writes the immersed curves (points, lines, force density, and any `extra` point scalars
+/// spanning all curves, e.g. the wall shear stress) as one `.vtp` per snapshot.
+fn write_walls(
+    ib: &IbSystem,
+    out: &Path,
+    pvd: &mut PvdSeries,
+    t: f64,
+    extra: Option<&[(&'static str, Vec<f64>)]>,
+) -> Result<(), RunError> {
+    let name = format!("walls_{:06}.vtp", pvd.len());
+    let curves = curve_data(ib);
+    let scalars: Vec<(&str, &[f64])> = extra
+        .unwrap_or_default()
+        .iter()
+        .map(|(n, v)| (*n, v.as_slice()))
+        .collect();
+    crate::output::curves::write_curves_with(&out.join(&name), &curves, &scalars)?;
+    pvd.push(t, &name)?;
+    Ok(())
+}

@@ -1,0 +1,184 @@
+//! One step of a run as named phases, and the state it advances.
+
+use super::RunError;
+use crate::analysis::exact::sample_velocity;
+use crate::fluid::{FluidSolver, StepStats};
+use crate::grid::{BoundaryConditions, StaggeredVelocity};
+use crate::ib::IbSystem;
+use crate::model::{Effect, InitialCondition, Model, Scenario};
+use crate::open_vessel::OpenDriver;
+use crate::periodic_box::BoxDriver;
+use crate::scenario::{PlainFlow, ScenarioDriver};
+
+/// A run's state: the fluid, the immersed structures, the scenario's driver, and the buffers
+/// the step reuses (allocated once here).
+pub struct Simulation<'m> {
+    pub model: &'m Model,
+    pub fluid: FluidSolver,
+    pub ib: Option<IbSystem>,
+    pub driver: Box<dyn ScenarioDriver>,
+    /// Completed steps; the state is at t = step · dt.
+    pub step: usize,
+    /// What the last step's solves did.
+    pub last_stats: StepStats,
+    bc_next: BoundaryConditions,
+    /// The Eulerian force at n + ½ (body force and driving), when the scene has one.
+    force: Option<StaggeredVelocity>,
+    blowup: f64,
+}
+
+impl<'m> Simulation<'m> {
+    /// The state at t = 0. `rows`: how many series rows the run will write.
+    pub fn new(model: &'m Model, rows: usize) -> Result<Self, RunError> {
+        let grid = &model.grid;
+        let mut driver: Box<dyn ScenarioDriver> = match &model.scenario {
+            Scenario::Plain => Box::new(PlainFlow),
+            Scenario::PeriodicBox(b) => {
+                Box::new(BoxDriver::new(b, model.fluid.density, model.dt, rows))
+            }
+            Scenario::Open(o) => Box::new(OpenDriver::new(o, grid.nx, rows)),
+        };
+        // The scenario's boundary values at t = 0 before the solver records them as the
+        // n − ½ boundary pressure.
+        let mut bc0 = model.bc.clone();
+        driver.fill_boundary(0.0, grid, None, &mut bc0);
+        let mut fluid =
+            FluidSolver::new(grid.clone(), bc0, model.fluid.clone(), model.solver.clone())
+                .map_err(|e| RunError::Failed(e.to_string()))?;
+        if let Some(p) = driver.initial_pressure(grid) {
+            fluid.set_pressure(&p);
+        }
+        if model.initial == InitialCondition::Exact {
+            let e = model.exact.as_ref().ok_or_else(|| {
+                RunError::Failed("initial.kind = \"exact\" needs an [exact] section".into())
+            })?;
+            fluid.set_velocity(&sample_velocity(grid, e.flow(), 0.0));
+        }
+        let ib = build_ib(model, &fluid)?;
+        let force = (body_force(model, 0.0).is_some() || driver.drives())
+            .then(|| StaggeredVelocity::zeros(grid));
+        Ok(Simulation {
+            model,
+            fluid,
+            ib,
+            driver,
+            step: 0,
+            last_stats: StepStats::default(),
+            bc_next: model.bc.clone(),
+            force,
+            blowup: 1e3 * model.velocity_scale().max(1e-12),
+        })
+    }
+
+    /// Simulated time of the current state (s), computed from the step count.
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.model.dt
+    }
+
+    /// Advances the state by one step tⁿ → tⁿ⁺¹.
+    pub fn advance(&mut self) -> Result<(), RunError> {
+        let (t, dt) = (self.time(), self.model.dt);
+        self.boundary_values(t + dt);
+        self.forcing(t, dt);
+        self.last_stats = self.coupled_fluid_step(t, dt)?;
+        self.driver.after_step(&self.fluid, t + dt, dt);
+        self.step += 1;
+        self.check_bounded()
+    }
+
+    /// Boundary values at tⁿ⁺¹: the model's inlets and outlets, then the scenario's.
+    fn boundary_values(&mut self, t_next: f64) {
+        self.model.update_boundary_values(t_next, &mut self.bc_next);
+        let grid = &self.model.grid;
+        let v = Some(&self.fluid.vel.v);
+        self.driver
+            .fill_boundary(t_next, grid, v, &mut self.bc_next);
+    }
+
+    /// The Eulerian forcing of the step at tⁿ⁺½: the body force and the scenario's driving.
+    fn forcing(&mut self, t: f64, dt: f64) {
+        if let Some(f) = self.force.as_mut() {
+            let (fx, fy) = body_force(self.model, t + 0.5 * dt).unwrap_or((0.0, 0.0));
+            f.u.fill(fx);
+            f.v.fill(fy);
+            self.driver.add_forcing(&self.fluid.vel, t, dt, f);
+        }
+    }
+
+    /// The fluid step, coupled to the immersed structures when there are any.
+    fn coupled_fluid_step(&mut self, t: f64, dt: f64) -> Result<StepStats, RunError> {
+        let force = self.force.as_ref();
+        let stepped = match self.ib.as_mut() {
+            Some(ib) => ib
+                .step(&mut self.fluid, dt, &self.bc_next, force)
+                .map(|s| s.fluid)
+                .map_err(|e| e.to_string()),
+            None => self
+                .fluid
+                .step(dt, force, &self.bc_next)
+                .map_err(|e| e.to_string()),
+        };
+        stepped.map_err(|e| {
+            RunError::Unstable(format!(
+                "{e} (t = {:.6} s){}",
+                t + dt,
+                limit_hint(self.model)
+            ))
+        })
+    }
+
+    /// The blow-up guard: a finite velocity within 1000× the scene's velocity scale.
+    fn check_bounded(&self) -> Result<(), RunError> {
+        let umax = self.fluid.vel.max_abs();
+        if umax.is_finite() && umax <= self.blowup {
+            return Ok(());
+        }
+        Err(RunError::Unstable(format!(
+            "max |u| = {umax:.3e} cm/s at t = {:.6} s (step {}), over 1000× the scene's velocity scale {:.3e} cm/s; dt = {:.3e} s{}",
+            self.time(),
+            self.step,
+            self.blowup / 1e3,
+            self.model.dt,
+            limit_hint(self.model)
+        )))
+    }
+}
+
+/// The immersed-boundary system of the model's curves, if it has any.
+fn build_ib(model: &Model, fluid: &FluidSolver) -> Result<Option<IbSystem>, RunError> {
+    if model.structures.is_empty() {
+        return Ok(None);
+    }
+    IbSystem::new(
+        model.ib_structures(),
+        model.ib.kernel,
+        model.ib.scheme,
+        fluid,
+        &model.solver,
+    )
+    .map(Some)
+    .map_err(|e| RunError::Failed(e.to_string()))
+}
+
+/// The uniform body force of the model at time t (dyn/cm³), if it has one.
+fn body_force(model: &Model, t: f64) -> Option<(f64, f64)> {
+    model.effects.iter().find_map(|e| match e {
+        Effect::BodyForce {
+            value,
+            frequency,
+            phase,
+        } => {
+            let c = (2.0 * std::f64::consts::PI * frequency * t + phase).cos();
+            Some((value[0] * c, value[1] * c))
+        }
+        _ => None,
+    })
+}
+
+/// `; the binding limit is …` for instability messages.
+pub(super) fn limit_hint(model: &Model) -> String {
+    model
+        .binding_dt_limit()
+        .map(|l| format!("; the binding limit is dt ≤ {:.3e} s ({})", l.dt, l.reason))
+        .unwrap_or_default()
+}
