@@ -47,7 +47,7 @@ fn a_changed_force_changes_check_and_the_run() {
                 if f.name() == "target" {
                     let spring = TargetSpring::from_curve(&model.structures.curves[s.curve])
                         .expect("a target force");
-                    let c_s = spring.c_s.iter().map(|c| 3.0 * c).collect();
+                    let c_s = spring.c_s.iter().map(|c| 1.2 * c).collect();
                     s.force = WallForce::Elastic(Arc::new(TargetSpring { c_s }));
                     changed += 1;
                 }

@@ -179,7 +179,8 @@ impl Metrics {
 }
 
 /// The figures of `run` over its last full cycle.
-pub fn metrics(run: &RunFolder) -> Result<Metrics, CompareError> {
+pub // Long by design: one row of the comparison table, one figure after the other.
+fn metrics(run: &RunFolder) -> Result<Metrics, CompareError> {
     let s = &run.series;
     let t = s.required("t")?;
     let mut notes = Vec::new();

@@ -159,44 +159,8 @@ impl Effect {
                     )
                 }
             }
-            Effect::Inlet(i) => {
-                let mut s = format!(
-                    "{}, faces {}..{} ({} ∈ [{}, {}] cm), {} profile, {} cm/s {}into the domain",
-                    side_label(i.side, i.segment),
-                    i.faces.start,
-                    i.faces.end,
-                    along(i.side),
-                    i.from,
-                    i.to,
-                    match i.profile {
-                        InletProfile::Parabolic => "parabolic",
-                        InletProfile::Uniform => "uniform",
-                    },
-                    i.velocity,
-                    match i.profile {
-                        InletProfile::Parabolic => "peak ",
-                        InletProfile::Uniform => "",
-                    },
-                );
-                if let Some(r) = i.ramp {
-                    let _ = write!(s, ", ramp {r} s");
-                }
-                s
-            }
-            Effect::Outlet(o) => format!(
-                "{}, faces {}..{} ({} ∈ [{}, {}] cm), {} p = {} dyn/cm²",
-                side_label(o.side, o.segment),
-                o.faces.start,
-                o.faces.end,
-                along(o.side),
-                o.from,
-                o.to,
-                match o.condition {
-                    OutletCondition::Pressure => "pressure",
-                    OutletCondition::Traction => "traction",
-                },
-                o.pressure
-            ),
+            Effect::Inlet(i) => describe_inlet(i),
+            Effect::Outlet(o) => describe_outlet(o),
             Effect::Structure(e) => format!(
                 "{}: {}, {}; {}",
                 e.structure,
@@ -286,6 +250,48 @@ impl Effect {
             | Effect::Feedback { .. } => None,
         }
     }
+}
+
+fn describe_inlet(i: &InletEffect) -> String {
+    let mut s = format!(
+        "{}, faces {}..{} ({} ∈ [{}, {}] cm), {} profile, {} cm/s {}into the domain",
+        side_label(i.side, i.segment),
+        i.faces.start,
+        i.faces.end,
+        along(i.side),
+        i.from,
+        i.to,
+        match i.profile {
+            InletProfile::Parabolic => "parabolic",
+            InletProfile::Uniform => "uniform",
+        },
+        i.velocity,
+        match i.profile {
+            InletProfile::Parabolic => "peak ",
+            InletProfile::Uniform => "",
+        },
+    );
+    if let Some(r) = i.ramp {
+        let _ = write!(s, ", ramp {r} s");
+    }
+    s
+}
+
+fn describe_outlet(o: &OutletEffect) -> String {
+    format!(
+        "{}, faces {}..{} ({} ∈ [{}, {}] cm), {} p = {} dyn/cm²",
+        side_label(o.side, o.segment),
+        o.faces.start,
+        o.faces.end,
+        along(o.side),
+        o.from,
+        o.to,
+        match o.condition {
+            OutletCondition::Pressure => "pressure",
+            OutletCondition::Traction => "traction",
+        },
+        o.pressure
+    )
 }
 
 fn side_label(side: Side, segment: Option<usize>) -> String {

@@ -71,6 +71,7 @@ impl OpenBoundary {
 }
 
 /// `Ok(None)` unless the scene is an open vessel; errors are `(scene key, message)`.
+// Long by design: one pass over the open scene's outlets in the order of their keys, each error naming its key.
 pub fn resolve(
     scene: &Scene,
     grid: &Grid,

@@ -149,6 +149,7 @@ fn requote(s: &str) -> String {
 }
 
 /// Turns a toml/serde deserialisation error into a located message in our words.
+// Long by design: one match arm per kind of TOML error, each turned into a located message.
 fn translate(
     err: &toml::de::Error,
     source: &Source,

@@ -321,6 +321,7 @@ impl FlowCheck {
 }
 
 /// Runs the flow verification set (smaller grids with `quick`).
+// Long by design: a flat list of the suite's cases and their bounds, one block per table row.
 pub fn run_all(quick: bool) -> Vec<FlowCheck> {
     let mut out = Vec::new();
     let check = |name: &str, value: f64, bound: f64, at_least: bool, note: String| FlowCheck {

@@ -184,6 +184,7 @@ fn region_error(key: &str, value: f64, reason: impl Into<String>) -> VesselError
 }
 
 /// Places the regions for `spec` on a grid of mesh width `h`.
+// Long by design: the regions and probes of Fig. 2 laid out one after the other from the same geometry.
 pub fn build_regions(
     spec: &VesselSpec,
     rs: &RegionSpec,

@@ -203,7 +203,8 @@ impl VesselSpec {
     }
 
     /// Checks every key; errors name the offending key.
-    pub fn validate(&self) -> Result<(), VesselError> {
+    // Long by design: one check per scene key of the vessel, in the order of the keys.
+pub fn validate(&self) -> Result<(), VesselError> {
         let finite = [
             ("r_up", self.r_up),
             ("r_dw", self.r_dw),

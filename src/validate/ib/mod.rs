@@ -69,6 +69,7 @@ pub(crate) fn max_speed(v: &StaggeredVelocity) -> f64 {
 // Quiescent circles.
 
 /// Runs the IB verification set (smaller grids and fewer kernels with `quick`).
+// Long by design: a flat list of the suite's cases and their bounds, one block per table row.
 pub fn run_all(quick: bool) -> Vec<FlowCheck> {
     let mut out = Vec::new();
     let check = |name: String, value: f64, bound: f64, at_least: bool, note: String| FlowCheck {

@@ -28,6 +28,7 @@ pub struct WomersleyIbResult {
 /// body force, the outer channel too) so the 4th cycle measures the scheme, not the start-up
 /// transient (docs/model.md §7). The error is taken over faces with |x| < R − 2h (outside the
 /// kernel's smearing band) and, for the driving regions, away from the regions.
+// Long by design: one verification experiment read top to bottom (set-up, run, measure); splitting it would scatter one case over several functions.
 pub fn womersley_ib(
     kind: KernelKind,
     n_across: usize,
