@@ -28,6 +28,8 @@ pub enum IbScheme {
     Midpoint,
     /// The paper's preliminary half step + final step (two fluid solves per step).
     PaperTwoStep,
+    /// Midpoint with implicit massive points and semi-implicit bending ([`super::stiff`]).
+    Stiff,
 }
 
 /// Why a coupled step failed. Each variant names the structure, point and step so a long run
@@ -56,6 +58,8 @@ pub enum IbError {
         bounds: [f64; 4],
         step: usize,
     },
+    #[error(transparent)]
+    Stiff(#[from] super::stiff::StiffError),
     #[error("fluid step failed at IB step {step}: {source}")]
     Fluid {
         step: usize,
@@ -241,6 +245,8 @@ pub struct IbSystem {
     bc_half: Option<BoundaryConditions>,
     /// Completed coupled steps.
     pub steps: usize,
+    /// One implicit-bending filter per structure under [`IbScheme::Stiff`] (else empty).
+    pub stiff: Vec<super::stiff::StiffWall>,
 }
 
 /// Whether the normal faces on each side carry unknowns for the transfer operators: a side
@@ -271,7 +277,7 @@ impl IbSystem {
     ) -> Result<Self, IbError> {
         let transfer = TransferGrid::new(&fluid.grid, normal_faces_active(fluid.boundary()));
         let (half_fluid, bc_half) = match scheme {
-            IbScheme::Midpoint => (None, None),
+            IbScheme::Midpoint | IbScheme::Stiff => (None, None),
             IbScheme::PaperTwoStep => {
                 let f = FluidSolver::new(
                     fluid.grid.clone(),
@@ -303,6 +309,7 @@ impl IbSystem {
             );
         }
         Ok(IbSystem {
+            stiff: super::stiff::walls_for(scheme, &structures, kernel, fluid),
             structures,
             kernel,
             transfer,
@@ -351,7 +358,7 @@ impl IbSystem {
         let mut stats = IbStepStats::default();
 
         // Uⁿ, X^{n+½}, F^{n+½}.
-        for s in &mut self.structures {
+        for (i, s) in self.structures.iter_mut().enumerate() {
             s.refresh_at_now();
             self.transfer.interpolate(
                 kernel,
@@ -361,11 +368,14 @@ impl IbSystem {
                 &mut s.u_now,
             );
             s.half_step_forces(dt);
+            if let Some(w) = self.stiff.get_mut(i) {
+                w.correct_forces(&s.curve, s.penalty.as_ref(), &s.x_half, &mut s.force, dt)?;
+            }
         }
         self.spread_forces(extra_force);
 
         match self.scheme {
-            IbScheme::Midpoint => {
+            IbScheme::Midpoint | IbScheme::Stiff => {
                 interpolate_at_half(
                     &self.transfer,
                     kernel,
@@ -425,7 +435,7 @@ impl IbSystem {
             fluid.grid.y1(),
         ];
         let (px, py) = (fluid.grid.periodic_x, fluid.grid.periodic_y);
-        for s in &mut self.structures {
+        for (i, s) in self.structures.iter_mut().enumerate() {
             for k in 0..s.curve.len() {
                 let u = s.u_mid_new[k];
                 let x = &mut s.curve.x[k];
@@ -433,7 +443,10 @@ impl IbSystem {
                 stats.max_point_speed = stats.max_point_speed.max(u[0].hypot(u[1]));
             }
             if let Some(p) = s.penalty.as_mut() {
-                p.advance(&s.x_half, dt);
+                match self.stiff.get(i) {
+                    Some(_) => super::stiff::advance_penalty(p, &s.x_half, dt),
+                    None => p.advance(&s.x_half, dt),
+                }
                 stats.max_penalty_separation = stats
                     .max_penalty_separation
                     .max(p.max_separation(&s.curve.x));

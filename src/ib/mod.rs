@@ -8,6 +8,7 @@ pub mod curve;
 pub mod forces;
 pub mod kernels;
 pub mod stability;
+pub mod stiff;
 pub mod transfer;
 
 pub use coupling::{IbError, IbScheme, IbStepStats, IbSystem, Structure};

@@ -86,8 +86,9 @@ pub struct IbSpec {
     /// Delta kernel: `peskin4` (default), `cosine4`, `roma3`, `bao6`, `linear`.
     #[serde(default = "default_kernel")]
     pub kernel: crate::ib::kernels::KernelKind,
-    /// `midpoint` (one fluid solve per step, default) or `paper_two_step` (the paper's
-    /// preliminary and final substeps, two fluid solves).
+    /// `midpoint` (one fluid solve per step, default), `paper_two_step` (the paper's
+    /// preliminary and final substeps, two fluid solves) or `stiff` (midpoint with implicit
+    /// massive points and semi-implicit bending).
     #[serde(default)]
     pub scheme: IbSchemeSpec,
     /// Penalty stiffness K of the massive wall (dyn/cm³); default `0.01 g/cm² / dt²`
@@ -116,6 +117,8 @@ pub enum IbSchemeSpec {
     #[default]
     Midpoint,
     PaperTwoStep,
+    /// Midpoint with implicit massive points and semi-implicit bending (docs/ib.md §12).
+    Stiff,
 }
 
 /// `[[structures]]`: one immersed curve.

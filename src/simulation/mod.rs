@@ -483,6 +483,7 @@ fn build_ib(model: &Model, fluid: &FluidSolver) -> Result<Option<IbSystem>, RunE
     let scheme = match spec.scheme {
         IbSchemeSpec::Midpoint => IbScheme::Midpoint,
         IbSchemeSpec::PaperTwoStep => IbScheme::PaperTwoStep,
+        IbSchemeSpec::Stiff => IbScheme::Stiff,
     };
     let solver = solver_params(model);
     IbSystem::from_curves(

@@ -641,6 +641,7 @@ pub fn error_kind(e: &IbError) -> &'static str {
         IbError::NonFinite { .. } => "non-finite",
         IbError::LeftDomain { .. } => "left domain",
         IbError::Fluid { .. } => "fluid",
+        IbError::Stiff(_) => "stiff solve",
     }
 }
 
