@@ -38,6 +38,8 @@ struct Outcome {
     /// Largest second difference |X_{k+1} − 2X_k + X_{k−1}| at the end over the initial one:
     /// the short (bending-stiff) modes, blind to a drift of the whole circle.
     roughness: f64,
+    /// Final positions.
+    x: Vec<[f64; 2]>,
 }
 
 /// A circle R = 0.25 (ds = h/2) in the periodic unit box (n = 32, ρ = 1, μ = 0.01, Peskin
@@ -75,6 +77,7 @@ fn circle_run(
         error: None,
         growth: 0.0,
         roughness: 0.0,
+        x: Vec::new(),
     };
     for _ in 0..steps {
         match ib.step(&mut fluid, dt, &bc, None) {
@@ -95,6 +98,7 @@ fn circle_run(
         .fold(0.0, |a: f64, d| if d.is_nan() || d > a { d } else { a });
     out.growth = dev / eps;
     out.roughness = roughness(&s.curve.x) / rough0;
+    out.x = s.curve.x.clone();
     out
 }
 
@@ -149,6 +153,42 @@ fn stiff_scheme_runs_bending_far_beyond_the_explicit_limit() {
     }
 }
 
+/// Largest point distance between two runs' final positions.
+fn max_diff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+        .fold(0.0, f64::max)
+}
+
+/// Successive max point differences of the perturbed ring at these steps, and the orders.
+fn ring_orders(scheme: IbScheme, dts: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let runs: Vec<Vec<[f64; 2]>> = dts
+        .iter()
+        .map(|&dt| ring_run(32, scheme, dt, 0.02, false, 0.02).expect("ring"))
+        .collect();
+    let d: Vec<f64> = runs.windows(2).map(|w| max_diff(&w[0], &w[1])).collect();
+    let orders: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!("{scheme:?}: dt {dts:?}: successive differences {d:?}, orders {orders:.3?}");
+    (d, orders)
+}
+
+#[test]
+fn stiff_scheme_tends_to_second_order_in_time() {
+    // The pressurised ring at 32² (h = 1/8) with an elliptic perturbation of 0.02 cm, to
+    // t = 0.02 s. The midpoint scheme is second order from dt = 4e-4 s on; the stiff one only
+    // once β = Δt²/(4 m_a) times the stiffest bending eigenvalue (the saw-tooth, 16 c_b/ds⁴)
+    // is small — 0.6 at 1e-4 s here — and its error is larger (docs/ib.md §12).
+    let coarse = [4e-4, 2e-4, 1e-4, 5e-5];
+    let (_, mid) = ring_orders(IbScheme::Midpoint, &coarse);
+    assert!(mid.iter().all(|&p| (p - 2.0).abs() < 0.1), "{mid:?}");
+    let (_, stiff) = ring_orders(IbScheme::Stiff, &coarse);
+    assert!(stiff[1] < 1.5, "pre-asymptotic: {stiff:?}");
+    let fine = [1e-4, 5e-5, 2.5e-5, 1.25e-5];
+    let (_, stiff) = ring_orders(IbScheme::Stiff, &fine);
+    assert!(stiff[1] > stiff[0] && stiff[1] > 1.8, "{stiff:?}");
+}
+
 /// The binding limit `stiff_dt_limits` reports for the test circle with these coefficients.
 fn stiff_binding(coeffs: &SegmentCoefficients, penalty_k: Option<f64>) -> (f64, String) {
     let c = Curve::circle("circle", [0.5, 0.5], 0.25, 0.5 / 32.0).with_uniform(coeffs.clone());
@@ -200,18 +240,41 @@ fn ring_radius(
     t_end: f64,
     implicit_target: bool,
 ) -> Result<f64, String> {
+    ring_run(n, scheme, dt, t_end, implicit_target, 0.0).map(|x| {
+        let c = Curve::from_points("r", x, true);
+        (c.enclosed_area(&c.x).abs() / std::f64::consts::PI).sqrt()
+    })
+}
+
+/// The ring of [`ring_radius`] with an elliptic (n = 2) perturbation of amplitude `a2` (cm)
+/// on the initial shape; returns the final positions.
+fn ring_run(
+    n: usize,
+    scheme: IbScheme,
+    dt: f64,
+    t_end: f64,
+    implicit_target: bool,
+    a2: f64,
+) -> Result<Vec<[f64; 2]>, String> {
     let l = 4.0;
     let h = l / n as f64;
     let (mut fluid, bc) = periodic_box(n, l, 1.05, 0.04);
     let shape = Curve::circle("ring", [2.0, 2.0], 0.9, 0.5 * h);
-    let refc = Curve::circle("ref", [2.0, 2.0], 0.87, 0.5 * h);
     let mut c = shape.with_uniform(SegmentCoefficients {
         target: 7e5,
         bending: 40.0,
         ..Default::default()
     });
-    assert_eq!(refc.len(), c.len());
-    c.z = refc.x.clone();
+    let shrink = 0.87 / 0.9;
+    for z in c.z.iter_mut() {
+        *z = [2.0 + (z[0] - 2.0) * shrink, 2.0 + (z[1] - 2.0) * shrink];
+    }
+    for x in c.x.iter_mut() {
+        let (dx, dy) = (x[0] - 2.0, x[1] - 2.0);
+        let th = dy.atan2(dx);
+        let r = 1.0 + a2 * (2.0 * th).cos() / 0.9;
+        *x = [2.0 + dx * r, 2.0 + dy * r];
+    }
     let s = Structure::new(c, None);
     let mut ib = IbSystem::new(
         vec![s],
@@ -223,14 +286,16 @@ fn ring_radius(
     .expect("ib");
     if let Some(w) = ib.stiff.first_mut() {
         w.implicit_target = implicit_target;
+        if let Ok(v) = std::env::var("IB_STIFF_MA_SCALE") {
+            w.assumed_mass *= v.parse::<f64>().unwrap();
+        }
     }
     let steps = (t_end / dt).round() as usize;
     for _ in 0..steps {
         ib.step(&mut fluid, dt, &bc, None)
             .map_err(|e| e.to_string())?;
     }
-    let c = &ib.structures[0].curve;
-    Ok((c.enclosed_area(&c.x).abs() / std::f64::consts::PI).sqrt())
+    Ok(ib.structures[0].curve.x.clone())
 }
 
 /// Exploration (not a check): `IB_STIFF_SWEEP=circle|ring` prints stability and radii over a
