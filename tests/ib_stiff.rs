@@ -131,6 +131,14 @@ fn bending() -> SegmentCoefficients {
     }
 }
 
+/// The outcome without the positions, for messages.
+fn brief(o: &Outcome) -> String {
+    format!(
+        "{} steps, error {:?}, growth {:.3}, roughness {:.3}",
+        o.steps, o.error, o.growth, o.roughness
+    )
+}
+
 /// Bounded: no error and the short modes (second differences) have not grown more than
 /// tenfold; a weakly tethered circle may drift as a whole (`growth`) without being unstable.
 fn bounded(o: &Outcome) -> bool {
@@ -143,13 +151,13 @@ fn stiff_scheme_runs_bending_far_beyond_the_explicit_limit() {
     // The explicit scheme is caught at 8× its reported bending limit (measured unstable above
     // ≈ 5.6×, docs/ib.md §8) …
     let e = circle_run(IbScheme::Midpoint, bending(), None, 8.0 * limit, 200);
-    println!("explicit 8×: {e:?}");
-    assert!(!bounded(&e), "{e:?}");
+    println!("explicit 8×: {}", brief(&e));
+    assert!(!bounded(&e), "{}", brief(&e));
     // … the stiff scheme stays bounded there and far beyond.
     for factor in [8.0, 16.0] {
         let o = circle_run(IbScheme::Stiff, bending(), None, factor * limit, 200);
-        println!("stiff {factor}×: {o:?}");
-        assert!(bounded(&o) && o.roughness < 2.0, "{factor}: {o:?}");
+        println!("stiff {factor}×: {}", brief(&o));
+        assert!(bounded(&o) && o.roughness < 2.0, "{factor}: {}", brief(&o));
     }
 }
 
@@ -202,12 +210,23 @@ fn stiff_binding(coeffs: &SegmentCoefficients, penalty_k: Option<f64>) -> (f64, 
 fn stiff_limits_hold_at_half_and_are_caught_at_twice() {
     let cases = [
         (
+            "penalty (fluid side) + bending",
+            SegmentCoefficients {
+                target: 10.0,
+                mass: 1.0,
+                bending: 1e-2,
+                ..Default::default()
+            },
+            Some(1e5),
+        ),
+        (
             "target + bending",
             SegmentCoefficients {
                 target: 1e5,
                 bending: 1e-2,
                 ..Default::default()
             },
+            None,
         ),
         (
             "damping + bending",
@@ -217,15 +236,20 @@ fn stiff_limits_hold_at_half_and_are_caught_at_twice() {
                 bending: 1e-2,
                 ..Default::default()
             },
+            None,
         ),
     ];
-    for (name, coeffs) in cases {
-        let (limit, reason) = stiff_binding(&coeffs, None);
-        let half = circle_run(IbScheme::Stiff, coeffs.clone(), None, 0.5 * limit, 400);
-        let twice = circle_run(IbScheme::Stiff, coeffs.clone(), None, 2.0 * limit, 400);
-        println!("{name}: {reason} = {limit:.3e}\n  ½×: {half:?}\n  2×: {twice:?}");
-        assert!(bounded(&half), "{name}: {half:?}");
-        assert!(twice.error.is_some(), "{name}: {twice:?}");
+    for (name, coeffs, k) in cases {
+        let (limit, reason) = stiff_binding(&coeffs, k);
+        let half = circle_run(IbScheme::Stiff, coeffs.clone(), k, 0.5 * limit, 400);
+        let twice = circle_run(IbScheme::Stiff, coeffs.clone(), k, 2.0 * limit, 400);
+        println!(
+            "{name}: {reason} = {limit:.3e}\n  ½×: {}\n  2×: {}",
+            brief(&half),
+            brief(&twice)
+        );
+        assert!(bounded(&half), "{name}: {}", brief(&half));
+        assert!(twice.error.is_some(), "{name}: {}", brief(&twice));
     }
 }
 
@@ -327,7 +351,11 @@ fn sweep() {
         for f in factors {
             let steps = std::env::var("IB_STIFF_STEPS").map_or(400, |s| s.parse().unwrap());
             let o = circle_run(scheme, coeffs.clone(), None, f * lb, steps);
-            println!("{scheme:?} {f}× bending limit (dt {:.3e}): {o:?}", f * lb);
+            println!(
+                "{scheme:?} {f}× bending limit (dt {:.3e}): {}",
+                f * lb,
+                brief(&o)
+            );
         }
     } else if what == "ring" {
         let n: usize = std::env::var("IB_STIFF_N").map_or(64, |s| s.parse().unwrap());
