@@ -72,6 +72,7 @@ fn circle_run(
         &SolverParams::default(),
     )
     .expect("ib");
+    scale_assumed_mass(&mut ib);
     let mut out = Outcome {
         steps: 0,
         error: None,
@@ -111,6 +112,18 @@ fn roughness(x: &[[f64; 2]]) -> f64 {
             (a[0] - 2.0 * b[0] + c[0]).hypot(a[1] - 2.0 * b[1] + c[1])
         })
         .fold(0.0, |m: f64, d| if d.is_nan() || d > m { d } else { m })
+}
+
+/// Exploration knob of the `sweep`: `IB_STIFF_MA_SCALE` multiplies the assumed mass θ m_f.
+fn scale_assumed_mass(ib: &mut IbSystem) {
+    if let Ok(v) = std::env::var("IB_STIFF_MA_SCALE") {
+        let f: f64 = v.parse().expect("IB_STIFF_MA_SCALE is a number");
+        ib.stiff.iter_mut().for_each(|w| w.assumed_mass *= f);
+    }
+    if let Ok(v) = std::env::var("IB_STIFF_SMOOTHING") {
+        let a: f64 = v.parse().expect("IB_STIFF_SMOOTHING is a number");
+        ib.stiff.iter_mut().for_each(|w| w.mobility_smoothing = a);
+    }
 }
 
 fn ctx() -> StabilityContext {
@@ -182,19 +195,16 @@ fn ring_orders(scheme: IbScheme, dts: &[f64]) -> (Vec<f64>, Vec<f64>) {
 }
 
 #[test]
-fn stiff_scheme_tends_to_second_order_in_time() {
+fn stiff_scheme_is_second_order_in_time() {
     // The pressurised ring at 32² (h = 1/8) with an elliptic perturbation of 0.02 cm, to
-    // t = 0.02 s. The midpoint scheme is second order from dt = 4e-4 s on; the stiff one only
-    // once β = Δt²/(4 m_a) times the stiffest bending eigenvalue (the saw-tooth, 16 c_b/ds⁴)
-    // is small — 0.6 at 1e-4 s here — and its error is larger (docs/ib.md §12).
-    let coarse = [4e-4, 2e-4, 1e-4, 5e-5];
-    let (_, mid) = ring_orders(IbScheme::Midpoint, &coarse);
+    // t = 0.02 s at dt = 4, 2, 1, 0.5 × 10⁻⁴ s (the largest 1/3 of the explicit bending
+    // limit; β·16c_b/Δs⁴ = 10 there). Measured: midpoint 2.00, 2.00; stiff 1.74, 1.95 (with
+    // the purely local mobility, a = 0: 1.39, 0.99 — docs/ib.md §12).
+    let dts = [4e-4, 2e-4, 1e-4, 5e-5];
+    let (_, mid) = ring_orders(IbScheme::Midpoint, &dts);
     assert!(mid.iter().all(|&p| (p - 2.0).abs() < 0.1), "{mid:?}");
-    let (_, stiff) = ring_orders(IbScheme::Stiff, &coarse);
-    assert!(stiff[1] < 1.5, "pre-asymptotic: {stiff:?}");
-    let fine = [1e-4, 5e-5, 2.5e-5, 1.25e-5];
-    let (_, stiff) = ring_orders(IbScheme::Stiff, &fine);
-    assert!(stiff[1] > stiff[0] && stiff[1] > 1.8, "{stiff:?}");
+    let (_, stiff) = ring_orders(IbScheme::Stiff, &dts);
+    assert!(stiff[0] > 1.6 && stiff[1] > 1.85, "{stiff:?}");
 }
 
 /// The binding limit `stiff_dt_limits` reports for the test circle with these coefficients.
@@ -310,10 +320,8 @@ fn ring_run(
     .expect("ib");
     if let Some(w) = ib.stiff.first_mut() {
         w.implicit_target = implicit_target;
-        if let Ok(v) = std::env::var("IB_STIFF_MA_SCALE") {
-            w.assumed_mass *= v.parse::<f64>().unwrap();
-        }
     }
+    scale_assumed_mass(&mut ib);
     let steps = (t_end / dt).round() as usize;
     for _ in 0..steps {
         ib.step(&mut fluid, dt, &bc, None)

@@ -44,6 +44,13 @@ use sprs::TriMat;
 /// (measured: docs/ib.md §12).
 pub const ASSUMED_MASS_FRACTION: f64 = 0.5;
 
+/// Default weight `a` of the mobility's smoothing along the curve, `G = [a, 1 − 2a, a]`: the
+/// saw-tooth, which the fluid barely sees, gets `(1 − 4a)² = 1/16` of the implicit treatment.
+/// Measured (docs/ib.md §12): a = 0 (purely local) makes the wall leak more and the
+/// convergence first order at practical Δt; a = 1/4 (saw-tooth fully explicit) is unstable
+/// beyond 8× the explicit bending limit; a = 3/16 is stable to 64× and second order.
+pub const MOBILITY_SMOOTHING: f64 = 0.1875;
+
 /// Why the stiff wall's solve could not be set up.
 #[derive(Debug, thiserror::Error)]
 #[error("curve \"{curve}\": implicit bending matrix at dt = {dt:e} s: {reason}")]
@@ -72,6 +79,10 @@ pub struct StiffWall {
     /// Also treat the target springs implicitly (`W + β(W C_s + K)`). Off in the scheme; kept
     /// to measure the bias it causes on a loaded wall (docs/ib.md §12).
     pub implicit_target: bool,
+    /// Weight `a` of the mobility's smoothing `G = [a, 1 − 2a, a]` along the curve (symbol
+    /// `1 − 4a sin²(θ/2)`: 1 for long modes, `1 − 4a` on the saw-tooth); 0 = the local
+    /// mobility. See [`Self::matrix`] and docs/ib.md §12.
+    pub mobility_smoothing: f64,
     c_s: Vec<f64>,
     factored: Option<Factored>,
     /// Right-hand side / solution, x components then y components.
@@ -93,6 +104,7 @@ impl StiffWall {
             closed: curve.closed,
             assumed_mass,
             implicit_target: false,
+            mobility_smoothing: MOBILITY_SMOOTHING,
             c_s: curve.per_point(|c| c.target),
             factored: None,
             buf: vec![0.0; 2 * curve.len()],
@@ -125,7 +137,7 @@ impl StiffWall {
     fn matrix(&self, dt: f64) -> sprs::CsMat<f64> {
         let n = self.ds.len();
         let beta = self.beta(dt);
-        let mut tri = TriMat::<f64>::with_capacity((n, n), 9 * n);
+        let mut tri = TriMat::<f64>::with_capacity((n, n), 26 * n);
         for (k, &d) in self.ds.iter().enumerate() {
             let spring = if self.implicit_target {
                 beta * d * self.c_s[k]
@@ -138,8 +150,20 @@ impl StiffWall {
             let interior = if self.closed { 0..n } else { 1..n - 1 };
             for k in interior {
                 let s = beta * self.c_b[k] / self.ds[k].powi(3);
-                let idx = [(k + n - 1) % n, k, (k + 1) % n];
-                let v = [1.0, -2.0, 1.0];
+                // With the smoothed mobility G the operator is GᵀKG, whose vectors are
+                // Gᵀv_k = [a, 1 − 4a, 6a − 2, 1 − 4a, a] at k−2 … k+2; near open ends v_k.
+                let a = self.mobility_smoothing;
+                let wide = a != 0.0 && n >= 5 && (self.closed || (k >= 2 && k + 2 < n));
+                let (idx, v): ([usize; 5], [f64; 5]) = if wide {
+                    let i = |o: usize| (k + n + o - 2) % n;
+                    (
+                        [i(0), i(1), i(2), i(3), i(4)],
+                        [a, 1.0 - 4.0 * a, 6.0 * a - 2.0, 1.0 - 4.0 * a, a],
+                    )
+                } else {
+                    let i = |o: usize| (k + n + o - 1) % n;
+                    ([i(0), i(1), i(2), i(0), i(0)], [1.0, -2.0, 1.0, 0.0, 0.0])
+                };
                 for (i, vi) in idx.iter().zip(v) {
                     for (j, vj) in idx.iter().zip(v) {
                         tri.add_triplet(*i, *j, s * vi * vj);
@@ -491,8 +515,9 @@ mod tests {
             .collect();
         let mut f = saw.clone();
         w.filter("c", &mut f, dt).unwrap();
-        let expect = 1.0 / (1.0 + w.beta(dt) * 16.0 * 40.0 / ds.powi(4));
-        assert!(expect < 0.6, "{expect}"); // a real damping at this dt
+        let g = 1.0 - 4.0 * w.mobility_smoothing;
+        let expect = 1.0 / (1.0 + w.beta(dt) * g * g * 16.0 * 40.0 / ds.powi(4));
+        assert!(expect < 0.96, "{expect}"); // a real damping at this dt
         for (a, b) in f.iter().zip(&saw) {
             assert!(
                 (a[0] - expect * b[0]).abs() < 1e-10 * expect,
@@ -512,7 +537,12 @@ mod tests {
         };
         let (t0, t1) = (tot(&before), tot(&f));
         assert!((t0[0] - t1[0]).abs() < 1e-12 && (t0[1] - t1[1]).abs() < 1e-12);
-        // B F is −(bending force) of F read as positions: check (I + βB)F_new = F_old.
+        // With the local mobility, B F is −(bending force) of F read as positions: check
+        // (I + βB)F_new = F_old.
+        let mut w = StiffWall::new(&c, 0.02);
+        w.mobility_smoothing = 0.0;
+        let mut f = before.clone();
+        w.filter("c", &mut f, dt).unwrap();
         let mut bf = vec![[0.0; 2]; 64];
         Bending::from_curve(&c)
             .unwrap()
