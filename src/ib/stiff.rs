@@ -13,8 +13,9 @@
 //!   ([`super::stability`]). Taking that as the response of the wall to its own force over the
 //!   step (`X̄ = X^{n+½} + β F`, `β = Δt²/(4 m_a)`, `m_a = θ m_f`) and evaluating the bending
 //!   force at `X̄` gives `(I + β B) F = F_explicit` with `B = c_b D⁴` the (linear) bending
-//!   operator: one banded solve per curve and step, pentadiagonal and cyclic for a closed curve,
-//!   factored once per `Δt`. In the local model this is the trapezoidal (energy-conserving) rule,
+//!   operator: one banded solve per curve and step (cyclic for a closed curve), factored once
+//!   per `Δt`. The mobility is smoothed along the curve ([`MOBILITY_SMOOTHING`]) so that the
+//!   saw-tooth, which the fluid barely sees, is hardly filtered: the matrix is 9-diagonal. In the local model this is the trapezoidal (energy-conserving) rule,
 //!   stable when the assumed mass does not exceed the true one, hence `θ < 1`.
 //!   `B` annihilates smooth loads (it is a fourth difference), so the pressure a wall carries
 //!   is not changed by the filter; a local spring (target springs, damping) treated the same
