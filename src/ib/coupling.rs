@@ -29,6 +29,8 @@ pub enum IbScheme {
     Midpoint,
     /// The paper's preliminary half step + final step (two fluid solves per step).
     PaperTwoStep,
+    /// Midpoint with implicit massive points and semi-implicit bending ([`super::stiff`]).
+    Stiff,
 }
 
 /// Why a coupled step failed. Each variant names the structure, point and step so a long run
@@ -57,6 +59,8 @@ pub enum IbError {
         bounds: [f64; 4],
         step: usize,
     },
+    #[error(transparent)]
+    Stiff(#[from] super::stiff::StiffError),
     #[error("fluid step failed at IB step {step}: {source}")]
     Fluid {
         step: usize,
@@ -242,6 +246,8 @@ pub struct IbSystem {
     bc_half: Option<BoundaryConditions>,
     /// Completed coupled steps.
     pub steps: usize,
+    /// One implicit-bending filter per structure under [`IbScheme::Stiff`] (else empty).
+    pub stiff: Vec<super::stiff::StiffWall>,
 }
 
 /// Whether the normal faces on each side carry unknowns for the transfer operators: a side
@@ -272,7 +278,7 @@ impl IbSystem {
     ) -> Result<Self, IbError> {
         let transfer = TransferGrid::new(&fluid.grid, normal_faces_active(fluid.boundary()));
         let (half_fluid, bc_half) = match scheme {
-            IbScheme::Midpoint => (None, None),
+            IbScheme::Midpoint | IbScheme::Stiff => (None, None),
             IbScheme::PaperTwoStep => {
                 let f = FluidSolver::new(
                     fluid.grid.clone(),
@@ -304,6 +310,7 @@ impl IbSystem {
             );
         }
         Ok(IbSystem {
+            stiff: super::stiff::walls_for(scheme, &structures, kernel, fluid),
             structures,
             kernel,
             transfer,
@@ -349,10 +356,10 @@ impl IbSystem {
     ) -> Result<IbStepStats, IbError> {
         let step = self.steps + 1;
         let mut stats = IbStepStats::default();
-        self.forces_at_half(fluid, dt);
+        self.forces_at_half(fluid, dt)?;
         self.spread_forces(extra_force);
         let fluid_step = match self.scheme {
-            IbScheme::Midpoint => self.midpoint_fluid(fluid, dt, bc_next),
+            IbScheme::Midpoint | IbScheme::Stiff => self.midpoint_fluid(fluid, dt, bc_next),
             IbScheme::PaperTwoStep => self.two_step_fluid(fluid, dt, bc_next),
         };
         (stats.fluid, stats.fluid_solves) =
@@ -362,10 +369,11 @@ impl IbSystem {
         Ok(stats)
     }
 
-    /// `Uⁿ = J(Xⁿ)uⁿ`, `X^{n+½}` and the force density `F^{n+½}` of every structure.
-    fn forces_at_half(&mut self, fluid: &FluidSolver, dt: f64) {
+    /// `Uⁿ = J(Xⁿ)uⁿ`, `X^{n+½}` and the force density `F^{n+½}` of every structure (under
+    /// the stiff scheme, filtered through its implicit bending).
+    fn forces_at_half(&mut self, fluid: &FluidSolver, dt: f64) -> Result<(), IbError> {
         let kernel = self.kernel.kernel();
-        for s in &mut self.structures {
+        for (i, s) in self.structures.iter_mut().enumerate() {
             s.refresh_at_now();
             self.transfer.interpolate(
                 kernel,
@@ -375,7 +383,11 @@ impl IbSystem {
                 &mut s.u_now,
             );
             s.half_step_forces(dt);
+            if let Some(w) = self.stiff.get_mut(i) {
+                w.correct_forces(&s.curve, s.penalty.as_ref(), &s.x_half, &mut s.force, dt)?;
+            }
         }
+        Ok(())
     }
 
     /// Midpoint: one fluid solve n → n+1 with the n+½ force; the wall velocity is the mean
@@ -448,7 +460,7 @@ impl IbSystem {
         let g = &fluid.grid;
         let bounds = [g.x0, g.x1(), g.y0, g.y1()];
         let (px, py) = (g.periodic_x, g.periodic_y);
-        for s in &mut self.structures {
+        for (i, s) in self.structures.iter_mut().enumerate() {
             for k in 0..s.curve.len() {
                 let u = s.u_mid_new[k];
                 let x = &mut s.curve.x[k];
@@ -456,7 +468,10 @@ impl IbSystem {
                 stats.max_point_speed = stats.max_point_speed.max(u[0].hypot(u[1]));
             }
             if let Some(p) = s.penalty.as_mut() {
-                p.advance(&s.x_half, dt);
+                match self.stiff.get(i) {
+                    Some(_) => super::stiff::advance_penalty(p, &s.x_half, dt),
+                    None => p.advance(&s.x_half, dt),
+                }
                 stats.max_penalty_separation = stats
                     .max_penalty_separation
                     .max(p.max_separation(&s.curve.x));

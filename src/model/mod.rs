@@ -141,8 +141,7 @@ impl Model {
         let ib = IbParams::from_scene(scene);
         effects.extend(structures::structure_effects(
             scene.fluid.density,
-            ib.kernel,
-            ib.penalty_stiffness,
+            &ib,
             &grid,
             &structures,
         ));

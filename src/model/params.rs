@@ -33,6 +33,7 @@ impl From<IbSchemeSpec> for IbScheme {
         match s {
             IbSchemeSpec::Midpoint => IbScheme::Midpoint,
             IbSchemeSpec::PaperTwoStep => IbScheme::PaperTwoStep,
+            IbSchemeSpec::Stiff => IbScheme::Stiff,
         }
     }
 }

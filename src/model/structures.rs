@@ -4,10 +4,11 @@
 use std::sync::Arc;
 
 use super::effects::Effect;
+use super::IbParams;
 use crate::grid::Grid;
 use crate::ib::forces::{build_forces, LagrangianForce, PenaltyMass};
 use crate::ib::stability::{DtLimit, StabilityContext};
-use crate::ib::KernelKind;
+use crate::ib::IbScheme;
 use crate::structures::Structures;
 
 /// One force of one curve.
@@ -63,6 +64,9 @@ pub struct StructureEffect {
     pub force: WallForce,
     /// What the force's explicit limit depends on.
     pub context: StabilityContext,
+    /// The IB scheme, which decides which limits remain (the stiff scheme removes bending's
+    /// and the massive end of the penalty spring's).
+    pub scheme: IbScheme,
     /// The curve: points, spacing, kernel.
     pub detail: String,
     /// The speed the curve's initial strain can drive (cm/s), an upper estimate: the largest
@@ -73,19 +77,20 @@ pub struct StructureEffect {
 
 impl StructureEffect {
     pub fn limit(&self) -> Option<DtLimit> {
-        self.force.dt_limit(&self.context)
+        match (&self.force, self.scheme) {
+            (WallForce::Elastic(f), IbScheme::Stiff) if f.name() == "bending" => None,
+            (WallForce::PenaltyMass(p), IbScheme::Stiff) => Some(
+                crate::ib::stiff::penalty_fluid_side_limit(p.k, &self.context),
+            ),
+            _ => self.force.dt_limit(&self.context),
+        }
     }
 }
 
 /// One effect per force present on each curve, with the limit the IB estimates give.
-pub fn structure_effects(
-    density: f64,
-    kernel: KernelKind,
-    penalty_k: f64,
-    grid: &Grid,
-    s: &Structures,
-) -> Vec<Effect> {
-    let kernel = kernel.kernel();
+pub fn structure_effects(density: f64, ib: &IbParams, grid: &Grid, s: &Structures) -> Vec<Effect> {
+    let (penalty_k, scheme) = (ib.penalty_stiffness, ib.scheme);
+    let kernel = ib.kernel.kernel();
     let mut out = Vec::new();
     for (index, curve) in s.curves.iter().enumerate() {
         let context = StabilityContext {
@@ -121,6 +126,7 @@ pub fn structure_effects(
                 structure: curve.name.clone(),
                 force,
                 context,
+                scheme,
                 detail: detail.clone(),
                 initial_speed,
             }));
