@@ -444,3 +444,83 @@ fn solvers_can_move_between_threads() {
     assert_send::<Multigrid>();
     assert_send::<FftPoisson>();
 }
+
+/// The hierarchy of an awkward size stays small: every level at most about a quarter of the
+/// one above (semi-coarsened levels a half), the coarsest level cheap for the direct solver.
+fn assert_bounded_hierarchy(mg: &Multigrid, what: &str) {
+    let shapes = mg.level_shapes();
+    let cells: Vec<usize> = shapes.iter().map(|&(x, y)| x * y).collect();
+    let total: usize = cells.iter().sum();
+    assert!(total <= 3 * cells[0] / 2, "{what}: levels {shapes:?}");
+    let coarsest = *cells.last().unwrap();
+    assert!(
+        coarsest <= ibvessel::multigrid::COARSE_WARN_UNKNOWNS,
+        "{what}: coarsest {coarsest} ({shapes:?})"
+    );
+}
+
+#[test]
+fn convergence_factor_odd_and_prime_sizes_close_to_power_of_two() {
+    // Sizes whose sides halve poorly coarsen unevenly; their V(2,2) factor must stay close to
+    // the power-of-two one (measured: docs/multigrid.md), with a bounded hierarchy.
+    let h = 1.0 / 256.0;
+    let reference = ProblemSpec::cell_uniform(256, 1024, h, h, 0.0, 1.0, [false; 2], [Neumann; 4]);
+    let f_ref = factor(&reference, 5);
+    for (nx, ny, periodic) in [
+        (255, 1020, [false, false]),
+        (257, 1031, [false, false]),
+        (127, 509, [false, true]),
+    ] {
+        let s = ProblemSpec::cell_uniform(nx, ny, h, h, 0.0, 1.0, periodic, [Neumann; 4]);
+        let mg = Multigrid::new(&s, MgParams::default()).expect("setup");
+        assert_bounded_hierarchy(&mg, &format!("{nx}x{ny}"));
+        let f = factor(&s, 5);
+        assert!(
+            f <= 1.5 * f_ref,
+            "{nx}x{ny}: factor {f:.4} against {f_ref:.4} at 256x1024"
+        );
+    }
+    // Segmented sides (F-cycles) on an odd size against the same segment on 256x1024.
+    let mut even = mixed_spec(256, 1024);
+    let mut odd = mixed_spec(255, 1020);
+    for (s, n) in [(&mut even, 256), (&mut odd, 255)] {
+        s.north = vec![Neumann; n];
+        for c in &mut s.north[63..191] {
+            *c = Dirichlet;
+        }
+    }
+    let f_mixed = factor(&even, 6);
+    let f = factor(&odd, 6);
+    assert!(f <= 1.5 * f_mixed, "255x1020 mixed: {f:.4} against {f_mixed:.4}");
+}
+
+#[test]
+fn convergence_factor_uneven_node_axis() {
+    // Face grid: node axis x with an odd number of intervals (256 nodes), fixed ends,
+    // Helmholtz operator; against the 257-node grid.
+    let case = |nx: usize, ny: usize| {
+        let h = 1.0 / (nx - 1) as f64;
+        ProblemSpec {
+            nx,
+            ny,
+            hx: h,
+            hy: h,
+            axis_x: AxisKind::Node,
+            axis_y: AxisKind::Cell,
+            periodic_x: false,
+            periodic_y: false,
+            shift: 1.0,
+            scale: 1e3 * h * h,
+            west: vec![Dirichlet; ny],
+            east: vec![Dirichlet; ny],
+            south: vec![Neumann; nx],
+            north: vec![Neumann; nx],
+        }
+    };
+    let f_ref = factor(&case(257, 1024), 8);
+    let s = case(256, 1021);
+    let mg = Multigrid::new(&s, MgParams::default()).expect("setup");
+    assert_bounded_hierarchy(&mg, "256x1021 node x cell");
+    let f = factor(&s, 8);
+    assert!(f <= 1.5 * f_ref, "256x1021: {f:.4} against {f_ref:.4}");
+}

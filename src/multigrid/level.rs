@@ -6,6 +6,7 @@
 //! written only before prolongation (which interpolates across the boundary) and on exit.
 
 use super::spec::{AxisKind, Closure, ProblemSpec};
+use super::transfer::{coarse_len, restrict_table, spacing_ratio};
 use ndarray::{ArrayView2, ArrayViewMut2, Axis};
 use rayon::prelude::*;
 
@@ -224,37 +225,20 @@ impl Level {
         }
     }
 
-    /// Whether an axis can be halved (see the coarsening rule in `docs/multigrid.md`).
-    fn halvable(kind: AxisKind, n: usize) -> bool {
-        match kind {
-            AxisKind::Cell => n % 2 == 0 && n / 2 >= 2,
-            AxisKind::Node => n >= 3 && (n - 1) % 2 == 0 && (n - 1) / 2 >= 2,
-        }
-    }
-
-    fn coarse_len(kind: AxisKind, n: usize) -> usize {
-        match kind {
-            AxisKind::Cell => n / 2,
-            AxisKind::Node => (n - 1) / 2 + 1,
-        }
-    }
-
     /// Closures along a side whose positions run along an axis of `kind`: a coarse position
-    /// is Dirichlet if any fine position it covers is. For a cell axis that resolves a mixed
-    /// pair to Dirichlet, which keeps the coarse problem non-singular and is what a mixed
-    /// coarse cell mostly is (an outlet edge next to a wall); for a node axis a coarse node
-    /// touching a fixed fine node must itself stay fixed so the prolonged correction is 0
-    /// there.
-    fn coarsen_side(kind: AxisKind, v: &[Closure]) -> Vec<Closure> {
-        let n = v.len();
-        let nc = Self::coarse_len(kind, n);
-        (0..nc)
-            .map(|ic| {
-                let range = match kind {
-                    AxisKind::Cell => 2 * ic..2 * ic + 2,
-                    AxisKind::Node => (2 * ic).saturating_sub(1)..(2 * ic + 2).min(n),
-                };
-                if v[range].contains(&Closure::Dirichlet) {
+    /// is Dirichlet if any fine position it covers (nonzero restriction weight) is. For a cell
+    /// axis that resolves a mixed pair to Dirichlet, which keeps the coarse problem
+    /// non-singular and is what a mixed coarse cell mostly is (an outlet edge next to a wall);
+    /// for a node axis a coarse node touching a fixed fine node must itself stay fixed so the
+    /// prolonged correction is 0 there.
+    fn coarsen_side(kind: AxisKind, v: &[Closure], nc: usize) -> Vec<Closure> {
+        restrict_table(kind, v.len(), nc)
+            .iter()
+            .map(|t| {
+                let dirichlet = t
+                    .iter()
+                    .any(|&(a, w)| w != 0.0 && v[a - 1] == Closure::Dirichlet);
+                if dirichlet {
                     Closure::Dirichlet
                 } else {
                     Closure::Neumann
@@ -263,24 +247,42 @@ impl Level {
             .collect()
     }
 
-    /// The next coarser level, if both axes can be halved and this level is not already
-    /// small enough for the direct solver.
-    pub fn coarsen(&self, min_unknowns: usize) -> Option<Level> {
-        if self.unknowns() <= min_unknowns
-            || !Self::halvable(self.axis_x, self.nx)
-            || !Self::halvable(self.axis_y, self.ny)
-        {
+    /// The coarse position counts `(ncx, ncy)` after this level, or `None` when coarsening
+    /// stops: the level is small enough for the direct solver, or neither axis can be
+    /// coarsened. Each axis is halved (rounding odd counts up, see [`coarse_len`]) while it
+    /// can; an axis that cannot is kept (semi-coarsening of the other).
+    pub fn coarse_shape(
+        axis: [AxisKind; 2],
+        n: [usize; 2],
+        min_unknowns: usize,
+    ) -> Option<(usize, usize)> {
+        if n[0] * n[1] <= min_unknowns {
             return None;
         }
+        let cx = coarse_len(axis[0], n[0]);
+        let cy = coarse_len(axis[1], n[1]);
+        if cx.is_none() && cy.is_none() {
+            return None;
+        }
+        Some((cx.unwrap_or(n[0]), cy.unwrap_or(n[1])))
+    }
+
+    /// The next coarser level (see [`Level::coarse_shape`]).
+    pub fn coarsen(&self, min_unknowns: usize) -> Option<Level> {
+        let (ncx, ncy) = Self::coarse_shape(
+            [self.axis_x, self.axis_y],
+            [self.nx, self.ny],
+            min_unknowns,
+        )?;
         let mut lv = Level {
-            nx: Self::coarse_len(self.axis_x, self.nx),
-            ny: Self::coarse_len(self.axis_y, self.ny),
-            hx: 2.0 * self.hx,
-            hy: 2.0 * self.hy,
-            west: Self::coarsen_side(self.axis_y, &self.west),
-            east: Self::coarsen_side(self.axis_y, &self.east),
-            south: Self::coarsen_side(self.axis_x, &self.south),
-            north: Self::coarsen_side(self.axis_x, &self.north),
+            nx: ncx,
+            ny: ncy,
+            hx: spacing_ratio(self.axis_x, self.nx, ncx) * self.hx,
+            hy: spacing_ratio(self.axis_y, self.ny, ncy) * self.hy,
+            west: Self::coarsen_side(self.axis_y, &self.west, ncy),
+            east: Self::coarsen_side(self.axis_y, &self.east, ncy),
+            south: Self::coarsen_side(self.axis_x, &self.south, ncx),
+            north: Self::coarsen_side(self.axis_x, &self.north, ncx),
             bnd: [Vec::new(), Vec::new()],
             fixed: Vec::new(),
             ..self.clone()

@@ -12,12 +12,14 @@ pub mod bench;
 mod coarse;
 mod cycle;
 mod level;
+mod quality;
 mod smoother;
 mod spec;
 mod stats;
 mod transfer;
 
 pub use cycle::CycleKind;
+pub use quality::{cell_hierarchy, grid_quality, GridSuggestion};
 pub use spec::{AxisKind, Closure, MgError, MgParams, ProblemSpec};
 pub use stats::SolveStats;
 
