@@ -491,7 +491,10 @@ fn convergence_factor_odd_and_prime_sizes_close_to_power_of_two() {
     }
     let f_mixed = factor(&even, 6);
     let f = factor(&odd, 6);
-    assert!(f <= 1.5 * f_mixed, "255x1020 mixed: {f:.4} against {f_mixed:.4}");
+    assert!(
+        f <= 1.5 * f_mixed,
+        "255x1020 mixed: {f:.4} against {f_mixed:.4}"
+    );
 }
 
 #[test]

@@ -67,7 +67,10 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
         quiet: args.quiet,
     };
     let mut bar = Bar::new(args.quiet);
-    let report = simulation::run(&model, &opts, &mut bar).map_err(CliError::failed)?;
+    // On a pool thread, not the main one: a parallel kernel called from outside the pool
+    // parks the caller on a futex and wakes a worker, every call (docs/benchmarks.md).
+    let report =
+        rayon::scope(|_| simulation::run(&model, &opts, &mut bar)).map_err(CliError::failed)?;
     if !args.quiet {
         eprintln!(
             "ibvessel: {} steps in {:.1} s; output in {}",

@@ -269,11 +269,8 @@ impl Level {
 
     /// The next coarser level (see [`Level::coarse_shape`]).
     pub fn coarsen(&self, min_unknowns: usize) -> Option<Level> {
-        let (ncx, ncy) = Self::coarse_shape(
-            [self.axis_x, self.axis_y],
-            [self.nx, self.ny],
-            min_unknowns,
-        )?;
+        let (ncx, ncy) =
+            Self::coarse_shape([self.axis_x, self.axis_y], [self.nx, self.ny], min_unknowns)?;
         let mut lv = Level {
             nx: ncx,
             ny: ncy,

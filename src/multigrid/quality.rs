@@ -112,7 +112,14 @@ mod tests {
 
     #[test]
     fn awkward_but_coarsenable_sizes_are_fine() {
-        for (nx, ny) in [(256, 1024), (255, 1020), (257, 1031), (96, 384), (32, 128), (37, 50)] {
+        for (nx, ny) in [
+            (256, 1024),
+            (255, 1020),
+            (257, 1031),
+            (96, 384),
+            (32, 128),
+            (37, 50),
+        ] {
             assert_eq!(grid_quality(nx, ny), None, "{nx}x{ny}");
         }
         // 255×1020 coarsens unevenly to a small direct solve.
