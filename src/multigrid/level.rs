@@ -30,6 +30,22 @@ pub(crate) fn max_abs(v: &[f64]) -> f64 {
     acc.iter().fold(tail, |m, &a| m.max(a))
 }
 
+/// Rows per leaf of [`fixed_tree_sum`].
+const SUM_LEAF_ROWS: usize = 16;
+
+/// `Σ f(r)` over `lo..hi`, halves summed in parallel down to leaves of [`SUM_LEAF_ROWS`]
+/// rows. The split points depend only on the range, so the rounding (and the result, bit
+/// for bit) does not depend on the number of threads or on work stealing, unlike rayon's
+/// adaptive `sum`.
+fn fixed_tree_sum(lo: usize, hi: usize, f: &(impl Fn(usize) -> f64 + Sync)) -> f64 {
+    if hi - lo <= SUM_LEAF_ROWS {
+        return (lo..hi).map(f).sum();
+    }
+    let mid = lo + (hi - lo) / 2;
+    let (a, b) = rayon::join(|| fixed_tree_sum(lo, mid, f), || fixed_tree_sum(mid, hi, f));
+    a + b
+}
+
 /// A position touching the boundary, handled by the general (slow) path.
 #[derive(Clone, Debug)]
 pub(crate) struct BPos {
@@ -390,15 +406,11 @@ impl Level {
     /// Mean over the positions (parallel over rows on big levels).
     pub fn mean(&self, x: ArrayView2<f64>) -> f64 {
         let inner = x.slice(ndarray::s![1..=self.ny, 1..=self.nx]);
+        let row_sum = |r: usize| inner.row(r).sum();
         let s: f64 = if self.parallel() {
-            inner
-                .axis_iter(Axis(0))
-                .into_par_iter()
-                .with_min_len(8)
-                .map(|r| r.sum())
-                .sum()
+            fixed_tree_sum(0, self.ny, &row_sum)
         } else {
-            inner.rows().into_iter().map(|r| r.sum()).sum()
+            (0..self.ny).map(row_sum).sum()
         };
         s / self.unknowns() as f64
     }
