@@ -236,6 +236,7 @@ where
     };
     out.par_chunks_mut(width)
         .enumerate()
+        .with_min_len(crate::grid::par_min_rows(width))
         .map(|(r, row)| {
             let mut m = 0.0f64;
             if !T {

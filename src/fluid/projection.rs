@@ -34,6 +34,7 @@ fn divergence_rows(
     out.axis_iter_mut(Axis(0))
         .into_par_iter()
         .enumerate()
+        .with_min_len(crate::grid::par_min_rows(nx + 2))
         .for_each(|(jj, mut row)| {
             let row = row.as_slice_mut().expect("standard layout");
             if jj == 0 || jj > ny {
@@ -60,8 +61,9 @@ fn divergence_rows(
 /// Largest |∇·u| over the cells.
 pub fn max_divergence(grid: &Grid, u: &Array2<f64>, v: &Array2<f64>) -> f64 {
     let (ihx, ihy) = (1.0 / grid.hx, 1.0 / grid.hy);
-    (1..=grid.ny)
+    (1..grid.ny + 1)
         .into_par_iter()
+        .with_min_len(crate::grid::par_min_rows(grid.nx + 2))
         .map(|jj| {
             (1..=grid.nx)
                 .map(|ii| {
@@ -184,6 +186,7 @@ pub fn update_pressure(grid: &Grid, phi: &Array2<f64>, c: f64, p: &mut Array2<f6
     p.axis_iter_mut(Axis(0))
         .into_par_iter()
         .enumerate()
+        .with_min_len(crate::grid::par_min_rows(nx + 2))
         .for_each(|(jj, mut row)| {
             if jj == 0 || jj > ny {
                 return;

@@ -11,6 +11,7 @@ fn max_abs(a: &FaceField) -> f64 {
     match a.as_slice_memory_order() {
         Some(s) => s
             .par_chunks(4096)
+            .with_min_len(crate::grid::PAR_MIN_CELLS / 4096)
             .map(|c| c.iter().fold(0.0f64, fold))
             .reduce(|| 0.0, f64::max),
         None => a.iter().fold(0.0f64, fold),
@@ -19,7 +20,10 @@ fn max_abs(a: &FaceField) -> f64 {
 
 fn all_finite(a: &FaceField) -> bool {
     match a.as_slice_memory_order() {
-        Some(s) => s.par_iter().all(|x| x.is_finite()),
+        Some(s) => s
+            .par_iter()
+            .with_min_len(crate::grid::PAR_MIN_CELLS)
+            .all(|x| x.is_finite()),
         None => a.iter().all(|x| x.is_finite()),
     }
 }

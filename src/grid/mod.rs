@@ -12,6 +12,17 @@
 //! - On a periodic axis the last face (`nx` or `ny`) is the same face as the first; solvers
 //!   keep the two copies equal.
 
+/// Loops over fewer cells than this run sequentially: below it a rayon fork/join (waking a
+/// worker, stealing) costs more than the loop. Measured on the multigrid levels (16k
+/// positions), used for every row-parallel kernel.
+pub const PAR_MIN_CELLS: usize = 16 * 1024;
+
+/// Minimum rows per rayon task for rows of `width` values: a grid smaller than
+/// [`PAR_MIN_CELLS`] is never split.
+pub fn par_min_rows(width: usize) -> usize {
+    PAR_MIN_CELLS.div_ceil(width.max(1))
+}
+
 mod boundary;
 mod fields;
 

@@ -14,7 +14,7 @@ use rayon::prelude::*;
 /// work of a short row.
 pub(crate) const PAR_MIN_COLS: usize = 64;
 /// Levels with fewer positions than this are processed sequentially.
-pub(crate) const PAR_MIN_CELLS: usize = 16 * 1024;
+pub(crate) use crate::grid::PAR_MIN_CELLS;
 
 /// `max |v|` with four independent accumulators (lets the compiler vectorise).
 pub(crate) fn max_abs(v: &[f64]) -> f64 {
