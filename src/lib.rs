@@ -4,6 +4,7 @@
 //! See `docs/architecture.md` for the layout and `docs/model.md` for the equations.
 
 pub mod analysis;
+pub mod bench;
 pub mod boundary;
 pub mod cli;
 pub mod compare;

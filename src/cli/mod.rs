@@ -219,6 +219,15 @@ fn bench(quick: bool) {
         "machine: {cpu}, {} logical cores",
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
+    for threads in [1, 2] {
+        if let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            let bw = pool.install(|| crate::bench::memory_bandwidth(5));
+            println!(
+                "memory bandwidth (STREAM triad, 3 × 64 MiB): {:.1} GB/s at {} thread(s)",
+                bw.gb_per_s, bw.threads
+            );
+        }
+    }
     let mut cfg = BenchConfig::default();
     if quick {
         cfg.sizes = vec![(256, 1024)];
