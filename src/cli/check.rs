@@ -42,6 +42,13 @@ pub fn describe_model(model: &Model) -> String {
         g.y0,
         g.y1()
     );
+    if let Some(q) = crate::multigrid::grid_quality(g.nx, g.ny) {
+        let _ = writeln!(
+            r,
+            "warning: {} × {} cells: {}; the nearest good size is {} × {} (domain.cells)",
+            g.nx, g.ny, q.reason, q.nx, q.ny
+        );
+    }
     let _ = writeln!(
         r,
         "time: dt = {} s, end = {} s, {} steps",
