@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use ibvessel::compare::table::{DtLimit, RunFolder};
+use ibvessel::compare::table::{DtLimit, FinishedRun};
 use ibvessel::compare::{self, Treatment};
 
 /// Samples per period of the synthetic runs.
@@ -109,7 +109,7 @@ fn figures_match_the_known_signals() {
     let treatments: Vec<Treatment> = dirs
         .iter()
         .map(|d| Treatment {
-            folder: RunFolder::read(d).unwrap(),
+            folder: FinishedRun::read(d).unwrap(),
             source: d.display().to_string(),
         })
         .collect();
@@ -159,7 +159,7 @@ fn a_run_shorter_than_a_period_is_flagged() {
     s["period"] = 2.0.into();
     write_run(&dir, 1, reference, s);
     let t = Treatment {
-        folder: RunFolder::read(&dir).unwrap(),
+        folder: FinishedRun::read(&dir).unwrap(),
         source: "x".into(),
     };
     let rows = compare::rows(std::slice::from_ref(&t)).unwrap();

@@ -1,6 +1,7 @@
 //! Running several models at once, each on a solver thread of its own: the engine of `sweep`
 //! and `compare`. A run's result is its summary, or why it did not finish.
 
+use crate::output::{write_atomic, RunFolder};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -88,17 +89,12 @@ pub(super) fn run_all(
 /// and reason.
 pub(super) fn run_model(model: &Model, dir: &Path, pool: &rayon::ThreadPool) -> RunResult {
     let failed = |m: String| (Status::Failed, m);
-    std::fs::create_dir_all(dir)
-        .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
+    let folder = RunFolder::create(dir).map_err(|e| failed(e.to_string()))?;
     // The same resolved scene `ibvessel run` writes.
     let text = toml::to_string(&model.scene)
         .map_err(|e| failed(format!("the resolved scene could not be written: {e}")))?;
-    std::fs::write(dir.join("scene.toml"), text).map_err(|e| {
-        failed(format!(
-            "cannot write {}: {e}",
-            dir.join("scene.toml").display()
-        ))
-    })?;
+    write_atomic(&folder.scene(), text.as_bytes())
+        .map_err(|e| failed(format!("cannot write {}: {e}", folder.scene().display())))?;
     let opts = RunOptions {
         out_dir: dir.to_path_buf(),
         quiet: true,

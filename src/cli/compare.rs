@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use super::batch::{job_count, run_all, RunResult};
 use super::{CliError, CompareArgs};
-use crate::compare::table::RunFolder;
+use crate::compare::table::FinishedRun;
 use crate::compare::{self, Treatment};
 use crate::model::Model;
 use crate::scene::load_scene;
@@ -24,7 +24,7 @@ enum Input {
         dir: PathBuf,
     },
     /// A finished run, already read.
-    Folder(Box<RunFolder>),
+    Folder(Box<FinishedRun>),
 }
 
 pub fn compare(args: &CompareArgs) -> Result<u8, CliError> {
@@ -49,7 +49,7 @@ pub fn compare(args: &CompareArgs) -> Result<u8, CliError> {
             Input::Scene { path, dir, .. } => {
                 // Our own run just wrote this folder; not reading it back is a failure, not
                 // bad input.
-                let folder = RunFolder::read(&dir).map_err(CliError::failed)?;
+                let folder = FinishedRun::read(&dir).map_err(CliError::failed)?;
                 let sets = if args.set.is_empty() {
                     String::new()
                 } else {
@@ -91,7 +91,7 @@ fn classify(args: &CompareArgs) -> Result<Vec<Input>, CliError> {
     let mut scene_dirs = HashSet::new();
     for path in &args.inputs {
         let input = if path.is_dir() {
-            RunFolder::read(path)
+            FinishedRun::read(path)
                 .map(|f| Input::Folder(Box::new(f)))
                 .map_err(|e| e.to_string())
         } else if path.is_file() && path.extension().is_some_and(|e| e == "toml") {

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use super::{Bar, CliError, RunArgs};
 use crate::model::Model;
+use crate::output::{write_atomic, RunFolder};
 use crate::scene::{default_scene, load_scene};
 use crate::simulation::{self, RunOptions};
 
@@ -45,7 +46,7 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
         }
     }
 
-    std::fs::create_dir_all(&out_dir).map_err(|e| {
+    let folder = RunFolder::create(&out_dir).map_err(|e| {
         CliError::failed(format!(
             "cannot create the output folder {}: {e}",
             out_dir.display()
@@ -53,11 +54,8 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
     })?;
     // The scene as resolved (file + overrides): a run can be repeated from its output alone.
     match toml::to_string(&model.scene) {
-        Ok(text) => std::fs::write(out_dir.join("scene.toml"), text).map_err(|e| {
-            CliError::failed(format!(
-                "cannot write {}: {e}",
-                out_dir.join("scene.toml").display()
-            ))
+        Ok(text) => write_atomic(&folder.scene(), text.as_bytes()).map_err(|e| {
+            CliError::failed(format!("cannot write {}: {e}", folder.scene().display()))
         })?,
         Err(e) => eprintln!("warning: the resolved scene could not be written: {e}"),
     }

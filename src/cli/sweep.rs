@@ -772,7 +772,7 @@ fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
 
 /// The outcome of one task from what it left in its folder.
 fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
-    if let Ok(text) = std::fs::read_to_string(run.join("summary.json")) {
+    if let Ok(text) = std::fs::read_to_string(crate::output::RunFolder::new(run).summary()) {
         return match serde_json::from_str(&text) {
             Ok(summary) => (Status::Ok, Some(summary)),
             Err(_) => (Status::Failed, None),

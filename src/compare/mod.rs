@@ -14,7 +14,7 @@ pub mod table;
 use std::path::{Path, PathBuf};
 
 use plots::{Line, Plot};
-use table::{metrics, rms_differences, Metrics, RunFolder};
+use table::{metrics, rms_differences, FinishedRun, Metrics};
 
 /// A problem with the input of a comparison; the message names the file (and line).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -41,7 +41,7 @@ pub const MID_VELOCITY_PNG: &str = "mid_velocity.png";
 
 /// One compared run and where it came from (a sentence for the inputs list).
 pub struct Treatment {
-    pub folder: RunFolder,
+    pub folder: FinishedRun,
     pub source: String,
 }
 

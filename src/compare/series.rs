@@ -19,11 +19,12 @@ pub struct Series {
 }
 
 impl Series {
-    /// Reads and parses `path`.
+    /// Reads and parses `path`. Only whole lines count: a run killed inside the write of its
+    /// last row can leave that row without its line break ([`crate::output::series`]).
     pub fn read(path: &Path) -> Result<Series, CompareError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| CompareError::new(format!("{}: cannot read: {e}", path.display())))?;
-        Series::parse(&text, path)
+        Series::parse(crate::output::series::complete_lines(&text), path)
     }
 
     /// Parses the text of a `series.csv`; `path` only names it in errors.

@@ -17,7 +17,7 @@ pub const REQUIRED_COLUMNS: [&str; 6] =
 
 /// A finished run's output, read and checked.
 #[derive(Clone, Debug)]
-pub struct RunFolder {
+pub struct FinishedRun {
     pub dir: PathBuf,
     /// The scene name from `summary.json`, else the folder name.
     pub label: String,
@@ -28,11 +28,12 @@ pub struct RunFolder {
     scene_period: Option<f64>,
 }
 
-impl RunFolder {
+impl FinishedRun {
     /// Reads `dir/series.csv` and `dir/summary.json`; every problem names the file.
-    pub fn read(dir: &Path) -> Result<RunFolder, CompareError> {
-        let series_path = dir.join("series.csv");
-        let summary_path = dir.join("summary.json");
+    pub fn read(dir: &Path) -> Result<FinishedRun, CompareError> {
+        let layout = crate::output::RunFolder::new(dir);
+        let series_path = layout.series();
+        let summary_path = layout.summary();
         for p in [&series_path, &summary_path] {
             if !p.is_file() {
                 return Err(CompareError::new(format!(
@@ -93,12 +94,12 @@ impl RunFolder {
             .map(str::to_string)
             .or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()))
             .unwrap_or_else(|| dir.display().to_string());
-        Ok(RunFolder {
+        Ok(FinishedRun {
             dir: dir.to_path_buf(),
             label,
             series,
             summary,
-            scene_period: scene_period(&dir.join("scene.toml")),
+            scene_period: scene_period(&layout.scene()),
         })
     }
 
@@ -179,7 +180,7 @@ impl Metrics {
 }
 
 /// The figures of `run` over its last full cycle.
-pub fn metrics(run: &RunFolder) -> Result<Metrics, CompareError> {
+pub fn metrics(run: &FinishedRun) -> Result<Metrics, CompareError> {
     let s = &run.series;
     let t = s.required("t")?;
     let mut notes = Vec::new();

@@ -660,12 +660,63 @@ pub struct OutputSpec {
     /// Interval between VTK field snapshots in s; 0 writes only the final state.
     #[serde(default)]
     pub fields_every: f64,
-    /// Write the VTK field series at all.
-    #[serde(default = "default_true")]
-    pub fields: bool,
+    /// Which arrays the VTK frames hold: `true` (the default set), `false` (no frames) or a
+    /// list of names ([`FIELD_NAMES`]).
+    #[serde(default)]
+    pub fields: FieldsSpec,
     /// Every how many steps a row goes into `series.csv`.
     #[serde(default = "default_series_every")]
     pub series_every: usize,
+    /// Draw the plots of `plots/` after the run.
+    #[serde(default = "default_true")]
+    pub plots: bool,
+}
+
+/// `[output] fields`: a switch for the default arrays, or the arrays by name.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum FieldsSpec {
+    All(bool),
+    Named(Vec<String>),
+}
+
+impl Default for FieldsSpec {
+    fn default() -> Self {
+        FieldsSpec::All(true)
+    }
+}
+
+/// Every name `[output] fields` accepts: Eulerian cell arrays, then wall point arrays.
+pub const FIELD_NAMES: [&str; 8] = [
+    "velocity",
+    "pressure",
+    "pressure_mmHg",
+    "vorticity",
+    "divergence",
+    "force",
+    "tension",
+    "bending_force",
+];
+
+/// The names `fields = true` stands for (what the frames held before the list form).
+pub const DEFAULT_FIELDS: [&str; 4] = ["velocity", "pressure", "pressure_mmHg", "vorticity"];
+
+impl FieldsSpec {
+    /// Whether the array `name` is asked for.
+    pub fn wants(&self, name: &str) -> bool {
+        match self {
+            FieldsSpec::All(on) => *on && DEFAULT_FIELDS.contains(&name),
+            FieldsSpec::Named(names) => names.iter().any(|n| n == name),
+        }
+    }
+
+    /// Whether frames are written at all.
+    pub fn any(&self) -> bool {
+        match self {
+            FieldsSpec::All(on) => *on,
+            FieldsSpec::Named(names) => !names.is_empty(),
+        }
+    }
 }
 
 fn default_series_every() -> usize {
@@ -677,8 +728,9 @@ impl Default for OutputSpec {
         OutputSpec {
             dir: None,
             fields_every: 0.0,
-            fields: true,
+            fields: FieldsSpec::default(),
             series_every: default_series_every(),
+            plots: true,
         }
     }
 }

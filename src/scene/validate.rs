@@ -590,6 +590,19 @@ fn output(o: &OutputSpec, p: &mut Problems) {
             "output.series_every = 0: expected at least 1 step",
         );
     }
+    if let FieldsSpec::Named(names) = &o.fields {
+        for (k, name) in names.iter().enumerate() {
+            if !FIELD_NAMES.contains(&name.as_str()) {
+                p.push(
+                    format!("output.fields.{k}"),
+                    format!(
+                        "output.fields: unknown array \"{name}\": expected one of {}",
+                        FIELD_NAMES.join(", ")
+                    ),
+                );
+            }
+        }
+    }
     if let Some(dir) = &o.dir {
         if dir.trim().is_empty() {
             p.push("output.dir", "output.dir is empty: expected a folder name");

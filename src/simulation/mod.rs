@@ -12,9 +12,8 @@ use crate::fluid::{
 use crate::grid::StaggeredVelocity;
 use crate::ib::{IbScheme, IbSystem};
 use crate::model::{Effect, Model};
-use crate::output::fields::cell_fields;
-use crate::output::pvd::PvdSeries;
-use crate::output::vtk::write_rectilinear;
+use crate::output::fields::FluidView;
+use crate::output::{Frames, RunFolder, SeriesWriter};
 use crate::scene::{
     Axis, ConvectionSpec, ExactSpec, IbSchemeSpec, InitialSpec, PressureSolverKind, ViscousSpec,
 };
@@ -221,7 +220,8 @@ pub fn run(
     };
     let dt = model.dt;
     let out = &opts.out_dir;
-    let mut series = std::io::BufWriter::new(std::fs::File::create(out.join("series.csv"))?);
+    let folder = RunFolder::new(out);
+    let mut series = SeriesWriter::create(&folder.series())?;
     write!(
         series,
         "t,kinetic_energy,max_velocity,max_divergence,pressure_cycles,helmholtz_cycles,rel_l2_error"
@@ -249,11 +249,7 @@ pub fn run(
         }
     }
     writeln!(series)?;
-    let write_fields = model.scene.output.fields;
-    let mut pvd = PvdSeries::new(out.join("fields.pvd"));
-    let mut walls_pvd = PvdSeries::new(out.join("walls.pvd"));
-    let every = model.scene.output.fields_every;
-    let mut next_output = if every > 0.0 { 0.0 } else { f64::INFINITY };
+    let mut frames = Frames::new(&folder, &model.scene.output, dt);
     let mut bc_next = model.bc.clone();
     let needs_force =
         body_force(model, 0.0).is_some() || vessel.as_ref().is_some_and(|v| v.drives());
@@ -266,16 +262,28 @@ pub fn run(
     progress.start(model.t_end, model.steps);
     for step in 0..=model.steps {
         let t = step as f64 * dt;
-        if write_fields && t >= next_output - 1e-12 * dt.max(1e-300) {
-            write_snapshot(&mut fluid, &grid, out, &mut pvd, t)?;
+        if frames.due(t, step == model.steps) {
+            fluid.fill_velocity_ghosts();
+            let ib_force = ib.as_ref().filter(|_| frames.wants_force());
+            let forces: Vec<&StaggeredVelocity> = ib_force
+                .map(|ib| ib.eulerian_force())
+                .into_iter()
+                .chain(force.as_ref())
+                .collect();
+            let view = FluidView {
+                u: &fluid.vel.u,
+                v: &fluid.vel.v,
+                p: &fluid.p,
+                forces: &forces,
+            };
+            frames.write_fields(t, &grid, &view)?;
             if let Some(ib) = &ib {
                 let extra = wss.as_mut().map(|w| {
                     w.evaluate(step, &mut fluid, ib);
                     w.snapshot_arrays(ib)
                 });
-                write_walls(ib, out, &mut walls_pvd, t, extra.as_deref())?;
+                frames.write_walls(t, ib, extra.as_deref().unwrap_or_default())?;
             }
-            next_output += every;
         }
         if step % model.scene.output.series_every == 0 || step == model.steps {
             let div = max_divergence(&grid, &fluid.vel.u, &fluid.vel.v);
@@ -377,22 +385,6 @@ pub fn run(
         progress.update(t + dt, step + 1);
     }
     progress.finish();
-    if write_fields && every <= 0.0 {
-        write_snapshot(&mut fluid, &grid, out, &mut pvd, model.steps as f64 * dt)?;
-        if let Some(ib) = &ib {
-            let extra = wss.as_mut().map(|w| {
-                w.evaluate(model.steps, &mut fluid, ib);
-                w.snapshot_arrays(ib)
-            });
-            write_walls(
-                ib,
-                out,
-                &mut walls_pvd,
-                model.steps as f64 * dt,
-                extra.as_deref(),
-            )?;
-        }
-    }
     series.flush()?;
     let wall = started.elapsed().as_secs_f64();
     let binding = model.binding_dt_limit();
@@ -454,7 +446,7 @@ pub fn run(
         obj.insert("wall_shear_stress".into(), w.finish(ib, out)?);
     }
     crate::output::write_atomic(
-        &out.join("summary.json"),
+        &folder.summary(),
         serde_json::to_string_pretty(&summary)
             .unwrap_or_default()
             .as_bytes(),
@@ -500,37 +492,7 @@ fn build_ib(model: &Model, fluid: &FluidSolver) -> Result<Option<IbSystem>, RunE
 /// The immersed curves as the VTK writer takes them (a curve closed through the periodic
 /// wrap is written open: its closing link would cross the domain).
 pub(crate) fn curve_data(ib: &IbSystem) -> Vec<crate::output::curves::CurveData<'_>> {
-    ib.structures
-        .iter()
-        .map(|s| crate::output::curves::CurveData {
-            name: &s.curve.name,
-            points: &s.curve.x,
-            reference: &s.curve.z,
-            force: s.last_force(),
-            closed: s.curve.closed && s.curve.wrap_shift == [0.0, 0.0],
-        })
-        .collect()
-}
-
-/// Writes the immersed curves (points, lines, force density, and any `extra` point scalars
-/// spanning all curves, e.g. the wall shear stress) as one `.vtp` per snapshot.
-fn write_walls(
-    ib: &IbSystem,
-    out: &std::path::Path,
-    pvd: &mut PvdSeries,
-    t: f64,
-    extra: Option<&[(&'static str, Vec<f64>)]>,
-) -> Result<(), RunError> {
-    let name = format!("walls_{:06}.vtp", pvd.len());
-    let curves = curve_data(ib);
-    let scalars: Vec<(&str, &[f64])> = extra
-        .unwrap_or_default()
-        .iter()
-        .map(|(n, v)| (*n, v.as_slice()))
-        .collect();
-    crate::output::curves::write_curves_with(&out.join(&name), &curves, &scalars)?;
-    pvd.push(t, &name)?;
-    Ok(())
+    crate::output::walls::curve_data(ib)
 }
 
 /// Womersley errors are measured inside the channel only.
@@ -562,19 +524,4 @@ fn kinetic_energy(fluid: &FluidSolver) -> f64 {
         .map(|x| x * x)
         .sum();
     0.5 * rho * (su + sv) * g.cell_area()
-}
-
-fn write_snapshot(
-    fluid: &mut FluidSolver,
-    grid: &crate::grid::Grid,
-    out: &std::path::Path,
-    pvd: &mut PvdSeries,
-    t: f64,
-) -> Result<(), RunError> {
-    fluid.fill_velocity_ghosts();
-    let name = format!("fields_{:06}.vtr", pvd.len());
-    let arrays = cell_fields(grid, &fluid.vel.u, &fluid.vel.v, &fluid.p);
-    write_rectilinear(&out.join(&name), grid, arrays)?;
-    pvd.push(t, &name)?;
-    Ok(())
 }

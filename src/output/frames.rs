@@ -1,0 +1,93 @@
+//! The VTK time series of a run: field frames `fields/NNNNNN.vtr` listed in `fields.pvd` and
+//! wall frames `walls/NNNNNN.vtp` listed in `walls.pvd`, at the times [`FrameClock`] picks.
+//!
+//! Each frame file is written atomically before the `.pvd` that lists it is rewritten
+//! (atomically too), so at any instant the `.pvd` parses and every frame it lists is whole.
+
+use super::curves::{write_curves_at, PointArrays};
+use super::fields::{selected_fields, FluidView};
+use super::pvd::PvdSeries;
+use super::vtk::write_rectilinear;
+use super::walls::{curve_data, force_density, FORCE_ARRAYS};
+use super::{FrameClock, RunFolder};
+use crate::grid::Grid;
+use crate::ib::IbSystem;
+use crate::scene::{FieldsSpec, OutputSpec};
+
+/// Writes the frames of one run.
+pub struct Frames {
+    folder: RunFolder,
+    fields: FieldsSpec,
+    clock: FrameClock,
+    field_series: PvdSeries,
+    wall_series: PvdSeries,
+}
+
+impl Frames {
+    /// Frames every `output.fields_every` s (and at the end) holding `output.fields`, for
+    /// steps of `dt`.
+    pub fn new(folder: &RunFolder, output: &OutputSpec, dt: f64) -> Self {
+        Frames {
+            folder: folder.clone(),
+            fields: output.fields.clone(),
+            clock: FrameClock::new(output.fields_every, dt),
+            field_series: PvdSeries::new(folder.fields_pvd()),
+            wall_series: PvdSeries::new(folder.walls_pvd()),
+        }
+    }
+
+    /// Whether the state at `t` is a frame (`last`: the run's final state). Call once per
+    /// step; false for every step when the scene asks for no fields.
+    pub fn due(&mut self, t: f64, last: bool) -> bool {
+        self.fields.any() && self.clock.due(t, last)
+    }
+
+    /// Whether the frames need the Eulerian force (compute nothing nobody asked for).
+    pub fn wants_force(&self) -> bool {
+        self.fields.wants("force")
+    }
+
+    /// Writes the next field frame at time `t`.
+    pub fn write_fields(&mut self, t: f64, grid: &Grid, fluid: &FluidView) -> std::io::Result<()> {
+        if self.field_series.is_empty() {
+            std::fs::create_dir_all(self.folder.fields_dir())?;
+        }
+        let name = RunFolder::field_frame(self.field_series.len());
+        let arrays = selected_fields(grid, fluid, &self.fields);
+        write_rectilinear(&self.folder.root().join(&name), grid, arrays, t)?;
+        self.field_series.push(t, &name)
+    }
+
+    /// Writes the next wall frame at time `t`, with `extra` point scalars spanning all curves
+    /// (e.g. the wall shear stress).
+    pub fn write_walls(
+        &mut self,
+        t: f64,
+        ib: &IbSystem,
+        extra: &[(&str, Vec<f64>)],
+    ) -> std::io::Result<()> {
+        if self.wall_series.is_empty() {
+            std::fs::create_dir_all(self.folder.walls_dir())?;
+        }
+        let name = RunFolder::wall_frame(self.wall_series.len());
+        let scalars: Vec<(&str, &[f64])> = extra.iter().map(|(n, v)| (*n, v.as_slice())).collect();
+        let densities: Vec<(&str, Vec<[f64; 2]>)> = FORCE_ARRAYS
+            .iter()
+            .filter(|(array, _)| self.fields.wants(array))
+            .map(|(array, force)| (*array, force_density(ib, force)))
+            .collect();
+        let vectors: Vec<(&str, &[[f64; 2]])> =
+            densities.iter().map(|(n, v)| (*n, v.as_slice())).collect();
+        let extra = PointArrays {
+            scalars: &scalars,
+            vectors: &vectors,
+        };
+        write_curves_at(
+            &self.folder.root().join(&name),
+            &curve_data(ib),
+            &extra,
+            Some(t),
+        )?;
+        self.wall_series.push(t, &name)
+    }
+}
