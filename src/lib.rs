@@ -17,6 +17,7 @@ pub mod model;
 pub mod multigrid;
 pub mod open_boundary;
 pub mod output;
+pub mod plots;
 pub mod poisson_fft;
 pub mod scene;
 pub mod simulation;

@@ -279,3 +279,58 @@ fn a_run_killed_at_any_moment_leaves_loadable_files() {
         "no trial got as far as a frame: the kills test nothing"
     );
 }
+
+/// Width, height and the number of distinct colours of a PNG.
+fn png_stats(path: &Path) -> (u32, u32, usize) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let bytes = &buf[..info.buffer_size()];
+    let step = info.color_type.samples();
+    let colours: std::collections::HashSet<&[u8]> = bytes.chunks(step).collect();
+    (info.width, info.height, colours.len())
+}
+
+#[test]
+fn a_vessel_run_draws_its_plots_unless_told_not_to() {
+    let dir = tempfile::tempdir().unwrap();
+    // One short cycle (period 0.1 s) so that the last-cycle plots have a cycle.
+    let run = |out: &Path, extra: &[&str]| {
+        let status = ibvessel()
+            .args(["run", "cases/normal_quick.toml", "--quiet"])
+            .args(["--set", "time.period=0.1", "--set", "time.cycles=1"])
+            .args(["--set", "output.fields=false"])
+            .args(extra)
+            .arg("--out")
+            .arg(out)
+            .status()
+            .unwrap();
+        assert!(status.success());
+    };
+    run(dir.path(), &[]);
+    for name in [
+        "kinetic_energy",
+        "diameter",
+        "wall_displacement",
+        "transmural_pressure",
+        "inlet_outlet_velocity",
+        "pressure_diameter_loop",
+        "tawss",
+        "osi",
+    ] {
+        let path = dir.path().join("plots").join(format!("{name}.png"));
+        let size = std::fs::metadata(&path)
+            .unwrap_or_else(|_| panic!("{name}.png missing"))
+            .len();
+        let (w, h, colours) = png_stats(&path);
+        assert!(size > 10_000, "{name}.png: {size} bytes");
+        assert_eq!((w, h), (1000, 600), "{name}.png");
+        assert!(colours > 20, "{name}.png has {colours} colours");
+    }
+    // No exact solution: no error plot.
+    assert!(!dir.path().join("plots/exact_error.png").exists());
+    let off = dir.path().join("off");
+    run(&off, &["--set", "output.plots=false"]);
+    assert!(!off.join("plots").exists());
+}

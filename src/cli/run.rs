@@ -66,6 +66,9 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
     };
     let mut bar = Bar::new(args.quiet);
     let report = simulation::run(&model, &opts, &mut bar).map_err(CliError::failed)?;
+    if let Err(e) = crate::plots::after_run(&folder, model.scene.output.plots) {
+        eprintln!("warning: plots not drawn: {e}");
+    }
     if !args.quiet {
         eprintln!(
             "ibvessel: {} steps in {:.1} s; output in {}",
