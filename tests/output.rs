@@ -118,11 +118,25 @@ fn vtk_series_is_complete_and_loadable() {
         let name = path.strip_prefix(dir.path()).unwrap().to_string_lossy();
         assert!(!name.ends_with(".tmp"), "leftover {name}");
         assert!(
-            ["scene.toml", "series.csv", "summary.json", "fields.pvd"].contains(&&*name)
-                || name.starts_with("fields/"),
+            [
+                "scene.toml",
+                "series.csv",
+                "summary.json",
+                "fields.pvd",
+                "log.txt"
+            ]
+            .contains(&&*name)
+                || name.starts_with("fields/")
+                || name.starts_with("plots/"),
             "unexpected {name}"
         );
     }
+    let log = std::fs::read_to_string(dir.path().join("log.txt")).unwrap();
+    assert!(
+        log.starts_with("ibvessel: taylor_green") && log.contains("max_divergence: "),
+        "{log}"
+    );
+    assert!(dir.path().join("plots/exact_error.png").is_file());
     let pvd = dir.path().join("fields.pvd");
     if let Some(json) = check_vtk(&["--json".as_ref(), pvd.as_os_str()]) {
         // VTK's decoding agrees with vtkio's (two independent readers of the same bytes).

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use super::{Bar, CliError, RunArgs};
 use crate::model::Model;
-use crate::output::{write_atomic, RunFolder};
+use crate::output::{write_atomic, RunFolder, RunLog};
 use crate::scene::{default_scene, load_scene};
 use crate::simulation::{self, RunOptions};
 
@@ -25,39 +25,50 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
     }
 
     let out_dir = out_dir(args.out.as_deref(), &model);
-    if !args.quiet {
-        eprintln!(
-            "ibvessel: {} ({}): {} × {} cells, {} steps of {} s → {}",
-            model.name,
-            model.origin,
-            model.grid.nx,
-            model.grid.ny,
-            model.steps,
-            model.dt,
-            out_dir.display()
-        );
-    }
-    if let Some(limit) = model.binding_dt_limit() {
-        if model.dt > limit.dt {
-            eprintln!(
-                "warning: dt = {} s exceeds the binding limit {:.4e} s ({})",
-                model.dt, limit.dt, limit.reason
-            );
-        }
-    }
-
     let folder = RunFolder::create(&out_dir).map_err(|e| {
         CliError::failed(format!(
             "cannot create the output folder {}: {e}",
             out_dir.display()
         ))
     })?;
+    let logged = |e: std::io::Error| {
+        CliError::failed(format!("cannot write {}: {e}", folder.log().display()))
+    };
+    // What the terminal shows goes to log.txt too.
+    let mut log = RunLog::create(&folder.log(), args.quiet).map_err(logged)?;
+    log.say(&format!(
+        "ibvessel: {} ({}): {} × {} cells, {} steps of {} s → {}",
+        model.name,
+        model.origin,
+        model.grid.nx,
+        model.grid.ny,
+        model.steps,
+        model.dt,
+        out_dir.display()
+    ))
+    .map_err(logged)?;
+    if let Some(limit) = model.binding_dt_limit() {
+        if model.dt > limit.dt {
+            // Shown even when quiet, as before.
+            let warning = format!(
+                "warning: dt = {} s exceeds the binding limit {:.4e} s ({})",
+                model.dt, limit.dt, limit.reason
+            );
+            eprintln!("{warning}");
+            log.note(&warning).map_err(logged)?;
+        }
+    }
+
     // The scene as resolved (file + overrides): a run can be repeated from its output alone.
     match toml::to_string(&model.scene) {
         Ok(text) => write_atomic(&folder.scene(), text.as_bytes()).map_err(|e| {
             CliError::failed(format!("cannot write {}: {e}", folder.scene().display()))
         })?,
-        Err(e) => eprintln!("warning: the resolved scene could not be written: {e}"),
+        Err(e) => log
+            .say(&format!(
+                "warning: the resolved scene could not be written: {e}"
+            ))
+            .map_err(logged)?,
     }
 
     let opts = RunOptions {
@@ -65,18 +76,25 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
         quiet: args.quiet,
     };
     let mut bar = Bar::new(args.quiet);
-    let report = simulation::run(&model, &opts, &mut bar).map_err(CliError::failed)?;
+    let report = match simulation::run(&model, &opts, &mut bar) {
+        Ok(report) => report,
+        Err(e) => {
+            let _ = log.note(&format!("error: {e}"));
+            return Err(CliError::failed(e));
+        }
+    };
     if let Err(e) = crate::plots::after_run(&folder, model.scene.output.plots) {
-        eprintln!("warning: plots not drawn: {e}");
+        log.say(&format!("warning: plots not drawn: {e}"))
+            .map_err(logged)?;
     }
-    if !args.quiet {
-        eprintln!(
-            "ibvessel: {} steps in {:.1} s; output in {}",
-            report.steps,
-            report.wall_seconds,
-            out_dir.display()
-        );
-    }
+    log.say(&format!(
+        "ibvessel: {} steps in {:.1} s; output in {}",
+        report.steps,
+        report.wall_seconds,
+        out_dir.display()
+    ))
+    .map_err(logged)?;
+    log.summary_statistics(&report.summary).map_err(logged)?;
     Ok(0)
 }
 

@@ -7,6 +7,7 @@ pub mod curves;
 pub mod fields;
 pub mod folder;
 pub mod frames;
+pub mod log;
 pub mod pvd;
 pub mod series;
 pub mod vtk;
@@ -15,6 +16,7 @@ pub mod walls;
 pub use clock::FrameClock;
 pub use folder::RunFolder;
 pub use frames::Frames;
+pub use log::RunLog;
 pub use series::SeriesWriter;
 
 use std::io::Write;
