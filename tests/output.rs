@@ -348,3 +348,29 @@ fn a_vessel_run_draws_its_plots_unless_told_not_to() {
     run(&off, &["--set", "output.plots=false"]);
     assert!(!off.join("plots").exists());
 }
+
+#[test]
+fn a_wrong_fields_value_is_refused_before_any_output() {
+    let dir = tempfile::tempdir().unwrap();
+    for (value, says) in [
+        (r#"output.fields=["vort"]"#, "unknown array \"vort\""),
+        ("output.fields=3", "true, false or a list of array names"),
+    ] {
+        let out = dir.path().join("run");
+        let o = ibvessel()
+            .args([
+                "run",
+                "cases/flows/taylor_green.toml",
+                "--set",
+                value,
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("output.fields") && err.contains(says), "{err}");
+        assert!(!out.exists(), "{value}: output written");
+    }
+}

@@ -673,11 +673,40 @@ pub struct OutputSpec {
 }
 
 /// `[output] fields`: a switch for the default arrays, or the arrays by name.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, PartialEq)]
 #[serde(untagged)]
 pub enum FieldsSpec {
     All(bool),
     Named(Vec<String>),
+}
+
+// By hand rather than `untagged`, so a wrong value is told what is expected.
+impl<'de> Deserialize<'de> for FieldsSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Expect;
+        impl<'de> serde::de::Visitor<'de> for Expect {
+            type Value = FieldsSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "true, false or a list of array names such as [\"vorticity\", \"force\"]",
+                )
+            }
+            fn visit_bool<E>(self, on: bool) -> Result<FieldsSpec, E> {
+                Ok(FieldsSpec::All(on))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<FieldsSpec, A::Error> {
+                let mut names = Vec::new();
+                while let Some(name) = seq.next_element::<String>()? {
+                    names.push(name);
+                }
+                Ok(FieldsSpec::Named(names))
+            }
+        }
+        d.deserialize_any(Expect)
+    }
 }
 
 impl Default for FieldsSpec {
