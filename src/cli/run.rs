@@ -71,6 +71,10 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
             .map_err(logged)?,
     }
 
+    crate::output::regions::write_regions(&folder.regions(), &model).map_err(|e| {
+        CliError::failed(format!("cannot write {}: {e}", folder.regions().display()))
+    })?;
+
     let opts = RunOptions {
         out_dir: out_dir.clone(),
         quiet: args.quiet,

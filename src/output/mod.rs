@@ -9,6 +9,7 @@ pub mod folder;
 pub mod frames;
 pub mod log;
 pub mod pvd;
+pub mod regions;
 pub mod series;
 pub mod vtk;
 pub mod walls;
