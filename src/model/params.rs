@@ -6,8 +6,8 @@ use crate::fluid::{ConvectionScheme, FluidParams, PressureSolver, SolverParams, 
 use crate::grid::Grid;
 use crate::ib::{IbScheme, KernelKind};
 use crate::scene::{
-    Axis, ConvectionSpec, ExactSpec, IbSchemeSpec, InitialSpec, PressureSolverKind, Scene,
-    ViscousSpec,
+    Axis, ConvectionSpec, ExactSpec, FieldsSpec, IbSchemeSpec, InitialSpec, PressureSolverKind,
+    Scene, ViscousSpec,
 };
 
 impl From<ViscousSpec> for ViscousTreatment {
@@ -100,21 +100,24 @@ pub fn penalty_stiffness(scene: &Scene) -> f64 {
 /// What a run writes, and how often.
 #[derive(Clone, Debug)]
 pub struct OutputPlan {
-    /// Write field snapshots at all.
-    pub fields: bool,
-    /// Simulated seconds between snapshots; ≤ 0: only the final state.
+    /// Which arrays the VTK frames hold (none: no frames).
+    pub fields: FieldsSpec,
+    /// Simulated seconds between frames; ≤ 0: only the final state.
     pub fields_every: f64,
     /// Steps between `series.csv` rows.
     pub series_every: usize,
+    /// Draw `plots/` after the run.
+    pub plots: bool,
 }
 
 impl OutputPlan {
     pub fn from_scene(scene: &Scene) -> Self {
         let o = &scene.output;
         OutputPlan {
-            fields: o.fields,
+            fields: o.fields.clone(),
             fields_every: o.fields_every,
             series_every: o.series_every,
+            plots: o.plots,
         }
     }
 }

@@ -67,7 +67,8 @@ pub fn run(
     let started = Instant::now();
     let rows = model.steps / model.output.series_every.max(1) + 2;
     let mut sim = Simulation::new(model, rows)?;
-    let mut recorder = Recorder::new(model, &sim, &opts.out_dir)?;
+    let folder = crate::output::RunFolder::new(&opts.out_dir);
+    let mut recorder = Recorder::new(model, &sim, &folder)?;
     progress.start(model.t_end, model.steps);
     recorder.record(&mut sim)?;
     let mut warned = false;
@@ -88,7 +89,7 @@ pub fn run(
     let wall = started.elapsed().as_secs_f64();
     let summary = summary::build(model, &sim, &recorder, wall, wall_shear);
     crate::output::write_atomic(
-        &opts.out_dir.join("summary.json"),
+        &folder.summary(),
         serde_json::to_string_pretty(&summary)
             .unwrap_or_default()
             .as_bytes(),

@@ -6,14 +6,12 @@ use super::wall_shear::WallShearRun;
 use super::RunError;
 use crate::analysis::norms::velocity_error;
 use crate::fluid::{max_divergence, FluidSolver, StepStats};
-use crate::ib::IbSystem;
+use crate::grid::StaggeredVelocity;
 use crate::model::{ExactSolution, Model};
-use crate::output::fields::cell_fields;
-use crate::output::pvd::PvdSeries;
-use crate::output::vtk::write_rectilinear;
+use crate::output::fields::FluidView;
+use crate::output::{Frames, RunFolder, SeriesWriter};
 use std::fmt::Write as _;
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
 
 /// The base columns of `series.csv` (units in docs/outputs.md); the scenario's and the closed
 /// curves' areas follow.
@@ -29,13 +27,12 @@ pub struct UnconvergedSolves {
 }
 
 pub struct Recorder {
-    out: PathBuf,
-    series: std::io::BufWriter<std::fs::File>,
+    folder: RunFolder,
+    /// `series.csv`, written in whole rows.
+    series: SeriesWriter,
     /// One series row, reused.
     row: String,
-    fields: PvdSeries,
-    walls: PvdSeries,
-    next_output: f64,
+    frames: Frames,
     wss: Option<WallShearRun>,
     /// Closed free curves (not the vessel walls, which close through the wrap): their
     /// enclosed area, the IB method's volume-conservation diagnostic.
@@ -46,9 +43,9 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    /// Opens `series.csv` in `out` (which must exist) and writes its header.
-    pub fn new(model: &Model, sim: &Simulation, out: &Path) -> Result<Self, RunError> {
-        let mut series = std::io::BufWriter::new(std::fs::File::create(out.join("series.csv"))?);
+    /// Opens `series.csv` in the run folder (which must exist) and writes its header.
+    pub fn new(model: &Model, sim: &Simulation, folder: &RunFolder) -> Result<Self, RunError> {
+        let mut series = SeriesWriter::create(&folder.series())?;
         let wall_index = model.wall_index();
         let wss = match (wall_index, &sim.ib) {
             (Some(w), Some(ib)) => WallShearRun::new(model, ib, w),
@@ -70,17 +67,12 @@ impl Recorder {
             }
         }
         writeln!(series, "{header}")?;
+        let plan = &model.output;
         Ok(Recorder {
-            out: out.to_path_buf(),
+            folder: folder.clone(),
             series,
             row: String::with_capacity(4 * header.len()),
-            fields: PvdSeries::new(out.join("fields.pvd")),
-            walls: PvdSeries::new(out.join("walls.pvd")),
-            next_output: if model.output.fields_every > 0.0 {
-                0.0
-            } else {
-                f64::INFINITY
-            },
+            frames: Frames::new(folder, &plan.fields, plan.fields_every, model.dt),
             wss,
             area_curves,
             max_divergence: 0.0,
@@ -97,26 +89,38 @@ impl Recorder {
         if step > 0 {
             self.count_unconverged(step, &sim.last_stats);
         }
-        let plan = &model.output;
-        if plan.fields && t >= self.next_output - 1e-12 * model.dt.max(1e-300) {
+        if self.frames.due(t, step == model.steps) {
             self.snapshot(sim, t)?;
-            self.next_output += plan.fields_every;
         }
-        if step % plan.series_every == 0 || step == model.steps {
+        if step % model.output.series_every == 0 || step == model.steps {
             self.series_row(sim, step, t)?;
         }
         Ok(())
     }
 
-    /// The field and wall snapshot of the current state.
-    pub fn snapshot(&mut self, sim: &mut Simulation, t: f64) -> Result<(), RunError> {
-        write_fields(&mut sim.fluid, &self.out, &mut self.fields, t)?;
+    /// The field and wall frame of the current state.
+    fn snapshot(&mut self, sim: &mut Simulation, t: f64) -> Result<(), RunError> {
+        sim.fluid.fill_velocity_ghosts();
+        let ib_force = sim.ib.as_ref().filter(|_| self.frames.wants_force());
+        let forces: Vec<&StaggeredVelocity> = ib_force
+            .map(|ib| ib.eulerian_force())
+            .into_iter()
+            .chain(sim.eulerian_forcing())
+            .collect();
+        let view = FluidView {
+            u: &sim.fluid.vel.u,
+            v: &sim.fluid.vel.v,
+            p: &sim.fluid.p,
+            forces: &forces,
+        };
+        self.frames.write_fields(t, &sim.model.grid, &view)?;
         if let Some(ib) = &sim.ib {
             let extra = self.wss.as_mut().map(|w| {
                 w.evaluate(sim.step, &mut sim.fluid, ib);
                 w.snapshot_arrays(ib)
             });
-            write_walls(ib, &self.out, &mut self.walls, t, extra.as_deref())?;
+            self.frames
+                .write_walls(t, ib, extra.as_deref().unwrap_or_default())?;
         }
         Ok(())
     }
@@ -184,17 +188,12 @@ impl Recorder {
         self.series.flush()
     }
 
-    /// After the last step: the final snapshot when snapshots are not periodic, and the
-    /// wall-shear outputs; returns the summary's `wall_shear_stress` object, if any.
+    /// After the last step (whose frame the clock has written): the wall-shear outputs;
+    /// returns the summary's `wall_shear_stress` object, if any.
     pub fn finish(&mut self, sim: &mut Simulation) -> Result<Option<serde_json::Value>, RunError> {
-        let model = sim.model;
-        if model.output.fields && model.output.fields_every <= 0.0 {
-            let t = model.steps as f64 * model.dt;
-            self.snapshot(sim, t)?;
-        }
         self.flush()?;
         match (&self.wss, &sim.ib) {
-            (Some(w), Some(ib)) => Ok(Some(w.finish(ib, &self.out)?)),
+            (Some(w), Some(ib)) => Ok(Some(w.finish(ib, self.folder.root())?)),
             _ => Ok(None),
         }
     }
@@ -212,54 +211,4 @@ fn kinetic_energy(fluid: &FluidSolver) -> f64 {
     let su: f64 = fluid.vel.u.slice(interior).iter().map(|x| x * x).sum();
     let sv: f64 = fluid.vel.v.slice(interior).iter().map(|x| x * x).sum();
     0.5 * rho * (su + sv) * g.cell_area()
-}
-
-fn write_fields(
-    fluid: &mut FluidSolver,
-    out: &Path,
-    pvd: &mut PvdSeries,
-    t: f64,
-) -> Result<(), RunError> {
-    fluid.fill_velocity_ghosts();
-    let name = format!("fields_{:06}.vtr", pvd.len());
-    let arrays = cell_fields(&fluid.grid, &fluid.vel.u, &fluid.vel.v, &fluid.p);
-    write_rectilinear(&out.join(&name), &fluid.grid, arrays)?;
-    pvd.push(t, &name)?;
-    Ok(())
-}
-
-/// The immersed curves as the VTK writer takes them (a curve closed through the periodic
-/// wrap is written open: its closing link would cross the domain).
-pub(crate) fn curve_data(ib: &IbSystem) -> Vec<crate::output::curves::CurveData<'_>> {
-    ib.structures
-        .iter()
-        .map(|s| crate::output::curves::CurveData {
-            name: &s.curve.name,
-            points: &s.curve.x,
-            reference: &s.curve.z,
-            force: s.last_force(),
-            closed: s.curve.closed && s.curve.wrap_shift == [0.0, 0.0],
-        })
-        .collect()
-}
-
-/// Writes the immersed curves (points, lines, force density, and any `extra` point scalars
-/// spanning all curves, e.g. the wall shear stress) as one `.vtp` per snapshot.
-fn write_walls(
-    ib: &IbSystem,
-    out: &Path,
-    pvd: &mut PvdSeries,
-    t: f64,
-    extra: Option<&[(&'static str, Vec<f64>)]>,
-) -> Result<(), RunError> {
-    let name = format!("walls_{:06}.vtp", pvd.len());
-    let curves = curve_data(ib);
-    let scalars: Vec<(&str, &[f64])> = extra
-        .unwrap_or_default()
-        .iter()
-        .map(|(n, v)| (*n, v.as_slice()))
-        .collect();
-    crate::output::curves::write_curves_with(&out.join(&name), &curves, &scalars)?;
-    pvd.push(t, &name)?;
-    Ok(())
 }

@@ -70,6 +70,11 @@ impl<'m> Simulation<'m> {
         })
     }
 
+    /// The Eulerian forcing of the last step (body force and driving), when the scene has one.
+    pub fn eulerian_forcing(&self) -> Option<&StaggeredVelocity> {
+        self.force.as_ref()
+    }
+
     /// Simulated time of the current state (s), computed from the step count.
     pub fn time(&self) -> f64 {
         self.step as f64 * self.model.dt

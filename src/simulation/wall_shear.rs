@@ -158,7 +158,7 @@ impl WallShearRun {
                 ("wss_cycle_max", finite_or_zero(&w.primary.max)),
             ]
         });
-        let curves = super::recorder::curve_data(ib);
+        let curves = crate::output::walls::curve_data(ib);
         let scalars: Vec<(&str, &[f64])> = arrays.iter().map(|(n, v)| (*n, v.as_slice())).collect();
         write_curves_with(&out.join("walls_cycle.vtp"), &curves, &scalars)?;
 
