@@ -20,11 +20,23 @@ fn pvbatch(calls: &[(&str, &Path)]) {
         .iter()
         .map(|(s, a)| format!("pvbatch '{s}' '{}' || exit 1", a.display()))
         .collect();
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x1024x24", "sh", "-c"])
-        .arg(script.join("\n"))
-        .output()
-        .expect("run pvbatch");
+    let attempt = || {
+        Command::new("xvfb-run")
+            .args(["-a", "-s", "-screen 0 1280x1024x24", "sh", "-c"])
+            .arg(script.join("\n"))
+            .output()
+            .expect("run pvbatch")
+    };
+    let mut out = attempt();
+    if !out.status.success() {
+        // `xvfb-run -a` picks a free display number by looking, not by locking: another X
+        // server starting at the same moment (a parallel test run) can take it. Once more.
+        eprintln!(
+            "pvbatch failed once (retrying): {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out = attempt();
+    }
     assert!(
         out.status.success(),
         "{}{}",
