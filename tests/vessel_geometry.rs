@@ -291,62 +291,44 @@ fn specs_deserialise_strictly() {
 
 #[test]
 fn example_centerline_builds_smooth_walls() {
+    use ibvessel::vessel::centerline::{build_walls, load, BuildOptions, LoadOptions, Placement};
     let ds = H / 2.0;
-    let v = load_centerline(
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/geometry/example_centerline.csv"
-        ),
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/geometry/example_centerline.csv"
+    );
+    let c = load(path, &LoadOptions::default()).unwrap();
+    assert_eq!(c.points.len(), 21);
+    let options = BuildOptions {
         ds,
-    )
-    .unwrap();
-    assert_eq!(v.points.len(), 21);
-    for c in [&v.left, &v.right] {
-        assert_eq!(c.closed_periodic_y, None);
-        assert_eq!(c.segments.len(), 1);
-        for s in c.spacings() {
+        h: H,
+        domain: [[-2.0, 2.0], [0.0, 16.0]],
+        layout: VesselLayout::Open,
+        placement: Placement::default(),
+        radius_scale: 1.0,
+        extend_ends: 0.0,
+        reach_cells: 2.0,
+    };
+    let v = build_walls(&c, &options).unwrap();
+    for w in [&v.left, &v.right] {
+        assert_eq!(w.closed_periodic_y, None);
+        let kinds: Vec<SegmentKind> = w.segments.iter().map(|(k, _)| *k).collect();
+        assert_eq!(
+            kinds,
+            [
+                SegmentKind::Anchor,
+                SegmentKind::Artery,
+                SegmentKind::Anchor
+            ]
+        );
+        for s in w.spacings() {
             assert!((s / ds - 1.0).abs() < 0.05, "{s}");
         }
     }
+    // The file runs bottom to top: its first end (the inlet) meets the south side.
+    assert_eq!(v.ends[0].side.name(), "south");
     // Mid-length: centre at x = 0.3, both walls at the local radius from it (normal ⟂ y there).
     let mid = |c: &WallCurve| x_at(c, 8.0);
     assert!(((mid(&v.left) + mid(&v.right)) / 2.0 - 0.3).abs() < 2e-3);
-    assert!(((mid(&v.right) - mid(&v.left)) / 2.0 - 0.8525).abs() < 2e-3);
-}
-
-fn centerline_err(text: &str) -> String {
-    parse_centerline(text, "c.csv", 0.01)
-        .unwrap_err()
-        .to_string()
-}
-
-#[test]
-fn centerline_errors_name_file_line_and_column() {
-    let e = centerline_err("# hi, there\nx_cm,y_cm\n0,0\n0,1\n");
-    assert!(e.contains("c.csv:2") && e.contains("radius_cm"), "{e}");
-    let e = centerline_err("x_cm,y_cm,radius_cm\n0,0,0.8\n0,1,abc\n");
-    assert!(
-        e.contains("c.csv:3") && e.contains("radius_cm") && e.contains("abc"),
-        "{e}"
-    );
-    let e = centerline_err("x_cm,y_cm,radius_cm\n0,0,0.8\n");
-    assert!(e.contains("c.csv") && e.contains("at least 2"), "{e}");
-    let e = centerline_err("x_cm,y_cm,radius_cm\n0,0,0.8\n0,1,0.8\n0,0.5,0.8\n");
-    assert!(e.contains("c.csv:4") && e.contains("monotone"), "{e}");
-    let e = centerline_err("x_cm,y_cm,radius_cm\n0,0,0.8\n0,1\n");
-    assert!(e.contains("c.csv:3") && e.contains("columns"), "{e}");
-    let e = centerline_err("x_cm,y_cm,radius_cm\n0,0,-0.8\n0,1,1\n");
-    assert!(e.contains("c.csv:2") && e.contains("radius"), "{e}");
-    let e = centerline_err("x_cm,y_cm,radius_cm\n0,0,NaN\n0,1,1\n");
-    assert!(e.contains("c.csv:2") && e.contains("finite"), "{e}");
-    // A radius larger than the bend's radius of curvature folds the wall.
-    let e = centerline_err("x_cm,y_cm,radius_cm\n0,0,0.9\n1,1,0.9\n0,2,0.9\n");
-    assert!(e.contains("fold"), "{e}");
-    let e = load_centerline("/nonexistent/c.csv", 0.01)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("/nonexistent/c.csv"), "{e}");
-    // Column order is free, and y may decrease.
-    let ok = parse_centerline("radius_cm,y_cm,x_cm\n0.8,2,0\n0.8,0,0\n", "c.csv", 0.01).unwrap();
-    assert!(ok.points[0].y < ok.points[1].y);
+    assert!(((mid(&v.right) - mid(&v.left)).abs() / 2.0 - 0.8525).abs() < 2e-3);
 }

@@ -7,6 +7,7 @@
 mod batch;
 mod check;
 mod compare;
+mod geometry;
 mod progress;
 mod run;
 mod sweep;
@@ -53,6 +54,9 @@ pub enum Command {
     /// comparison.csv (one row per treatment) and overlay plots of diameter, transmural
     /// pressure and outlet flow (PNG)
     Compare(CompareArgs),
+    /// Build a centerline vessel without running it: print its length, spacing, curvature and
+    /// gaps; write its walls and centerline (.vtp) and optionally an IB2d structure
+    Geometry(GeometryArgs),
     /// Parse and validate a scene; print the grid, time stepping, the effects that will be
     /// computed and the time-step limit of each
     Check(CheckArgs),
@@ -140,6 +144,22 @@ pub struct CompareArgs {
     /// Only warnings, errors and unsuccessful runs on stderr
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct GeometryArgs {
+    /// Centerline file (.csv, .vtp, .vtk, .dat, .pth; geometry/README.md)
+    pub file: PathBuf,
+    /// Scene giving the domain, grid, kernel, layout and centerline keys [default: the
+    /// embedded default scene, open layout]
+    #[arg(long, value_name = "SCENE")]
+    pub scene: Option<PathBuf>,
+    /// Write walls.vtp and centerline.vtp (and the export) into DIR
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also write the walls in another code's format into --out DIR
+    #[arg(long, value_name = "FORMAT", value_parser = ["ib2d"])]
+    pub export: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -273,6 +293,11 @@ pub fn dispatch(cli: Cli) -> Result<u8, CliError> {
         Command::Check(args) => {
             let mut out = std::io::stdout().lock();
             check(&args, &mut out)?;
+            Ok(0)
+        }
+        Command::Geometry(args) => {
+            let mut out = std::io::stdout().lock();
+            geometry::geometry(&args, &mut out)?;
             Ok(0)
         }
         Command::Bench { quick } => {

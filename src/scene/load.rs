@@ -72,10 +72,11 @@ pub fn parse_scene(
 
     let entries = document::entries(&root);
     let de = toml::de::Deserializer::from(Spanned::new(root_span.clone(), root));
-    let scene = Scene::deserialize(de).map_err(|e| {
+    let mut scene = Scene::deserialize(de).map_err(|e| {
         let d = translate(&e, &source, &entries, &root_span);
         SceneError::single(mention_overrides(d, &source))
     })?;
+    resolve_centerline(&mut scene, origin);
 
     let problems = validate(&scene);
     if !problems.is_empty() {
@@ -98,6 +99,19 @@ pub fn parse_scene(
         origin: origin.to_string(),
         text: text.to_string(),
     })
+}
+
+/// A relative `vessel.centerline` names a file beside the scene file.
+fn resolve_centerline(scene: &mut Scene, origin: &str) {
+    let Some(path) = scene.vessel.as_mut().and_then(|v| v.centerline.as_mut()) else {
+        return;
+    };
+    let given = Path::new(path.as_str());
+    if given.is_relative() && !origin.starts_with('<') {
+        if let Some(dir) = Path::new(origin).parent() {
+            *path = dir.join(given).display().to_string();
+        }
+    }
 }
 
 /// A file line can be wrong only because an override changed its table (`--set

@@ -164,6 +164,8 @@ fn immersed(scene: &Scene, p: &mut Problems) {
                     -w, w, l, d.x[0], d.x[1], d.y[0], d.y[1]
                 ),
             );
+        } else {
+            centerline(scene, v, p);
         }
         let open = v.layout == crate::vessel::VesselLayout::Open;
         if !open && !matches!(scene.boundary.south, SideSpec::Periodic) {
@@ -192,6 +194,20 @@ fn immersed(scene: &Scene, p: &mut Problems) {
                 "[feedback] drives the downstream region: it needs [driving]",
             );
         }
+    }
+}
+
+/// A centerline vessel is built here, so its file's errors are scene errors.
+fn centerline(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
+    let d = &scene.domain;
+    if v.centerline.is_none() || d.cells[0] == 0 {
+        return;
+    }
+    let h = (d.x[1] - d.x[0]) / d.cells[0] as f64;
+    let kernel = scene.ib.clone().unwrap_or_default().kernel.kernel();
+    let reach = 0.5 * kernel.support() as f64;
+    if let Some(Err(e)) = crate::vessel::centerline::scene_walls(v, h, reach) {
+        p.push("vessel.centerline", format!("vessel.centerline: {e}"));
     }
 }
 

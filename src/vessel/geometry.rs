@@ -110,7 +110,7 @@ impl WallCurve {
     }
 }
 
-fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
@@ -130,6 +130,11 @@ const OVERSAMPLING: usize = 32;
 /// Resamples the curve `c(σ)`, σ ∈ [0, 1], at N = round(ℓ/ds) ≥ 1 equal arclength intervals;
 /// returns the N points σ_0 = 0 … σ_{N−1} (the end point belongs to the next segment).
 pub(crate) fn resample(c: impl Fn(f64) -> [f64; 2], ds: f64) -> Vec<[f64; 2]> {
+    resample_parameters(&c, ds).into_iter().map(c).collect()
+}
+
+/// The parameters σ_0 = 0 … σ_{N−1} of [`resample`]'s points.
+pub(crate) fn resample_parameters(c: &impl Fn(f64) -> [f64; 2], ds: f64) -> Vec<f64> {
     // First a coarse length estimate to size the table.
     let coarse = 256;
     let mut approx = 0.0;
@@ -163,7 +168,7 @@ pub(crate) fn resample(c: impl Fn(f64) -> [f64; 2], ds: f64) -> Vec<[f64; 2]> {
         } else {
             0.0
         };
-        out.push(c((j as f64 + f) / m as f64));
+        out.push((j as f64 + f) / m as f64);
     }
     out
 }

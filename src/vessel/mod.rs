@@ -12,7 +12,9 @@ pub mod open;
 pub mod regions;
 pub mod shape;
 
-pub use centerline::{load_centerline, parse_centerline, CenterlinePoint, CenterlineVessel};
+pub use centerline::{
+    build_walls as build_centerline_walls, load as load_centerline, CenterlineWalls,
+};
 pub use geometry::{build_walls, SegmentKind, VesselWalls, WallCurve};
 pub use regions::{build_regions, CrossSection, DrivingRegion, Rect, RegionSpec, VesselRegions};
 pub use shape::{Side, VesselLayout, VesselSpec, WallShape};
@@ -55,9 +57,21 @@ impl Vessel {
                 reason: "mesh width must be finite and > 0".into(),
             });
         }
+        let reach = centerline::scene::DEFAULT_REACH_CELLS;
+        let walls = match centerline::scene_walls(spec, h, reach) {
+            Some(built) => {
+                let w = built?;
+                VesselWalls {
+                    left: w.left,
+                    right: w.right,
+                    ds: w.ds,
+                }
+            }
+            None => build_walls(spec, spec.spacing(h))?,
+        };
         Ok(Self {
             spec: spec.clone(),
-            walls: build_walls(spec, spec.spacing(h))?,
+            walls,
             regions: build_regions(spec, regions, h)?,
         })
     }

@@ -77,8 +77,10 @@ pub fn open_faces(
             ),
         ));
     }
-    let inlet_lumen = lumen_at(spec, spec.domain_length);
-    let outlet_lumen = lumen_at(spec, 0.0);
+    let [inlet_lumen, outlet_lumen] = match super::centerline::open_lumens(spec, h, reach_cells) {
+        Some(lumens) => lumens.map_err(|e| ("vessel.centerline".to_string(), e.to_string()))?,
+        None => [lumen_at(spec, spec.domain_length), lumen_at(spec, 0.0)],
+    };
     let lumen_faces = |[c, r]: [f64; 2]| overlapping(x0, h, nx, c - r, c + r);
     let inlet = lumen_faces(inlet_lumen);
     let south = lumen_faces(outlet_lumen);

@@ -161,6 +161,33 @@ pub struct VesselSpec {
     /// Lagrangian point spacing along the walls; default h/2 (Peskin's rule against leaks).
     #[serde(default)]
     pub ds: Option<f64>,
+    /// A custom vessel: its centerline file (formats: geometry/README.md), relative to the
+    /// scene file. The walls then come from the file; the shape keys above are unused except
+    /// the layout and the domain's size.
+    #[serde(default)]
+    pub centerline: Option<String>,
+    /// Unit of the centerline file's numbers when it does not say (`cm` default, `mm`, `m`).
+    #[serde(default)]
+    pub units: Option<super::centerline::Units>,
+    /// Scale, rotation and translation of the centerline, or `fit = true`.
+    #[serde(default)]
+    pub placement: super::centerline::Placement,
+    /// Factor on every radius of the file.
+    #[serde(default = "one")]
+    pub radius_scale: f64,
+    /// Straight compliant extensions added at both ends (cm).
+    #[serde(default)]
+    pub extend_ends: f64,
+    /// Constant radius (cm) for a centerline file without radii (SimVascular paths).
+    #[serde(default)]
+    pub radius: Option<f64>,
+    /// Radius along the centerline as [arclength fraction, radius in cm] pairs.
+    #[serde(default)]
+    pub radius_table: Option<Vec<[f64; 2]>>,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 impl Default for VesselSpec {
@@ -181,6 +208,13 @@ impl Default for VesselSpec {
             domain_half_width: d_half_width(),
             domain_length: d_length(),
             ds: None,
+            centerline: None,
+            units: None,
+            placement: Default::default(),
+            radius_scale: 1.0,
+            extend_ends: 0.0,
+            radius: None,
+            radius_table: None,
         }
     }
 }
@@ -204,6 +238,9 @@ impl VesselSpec {
 
     /// Checks every key; errors name the offending key.
     pub fn validate(&self) -> Result<(), VesselError> {
+        if self.centerline.is_some() {
+            return self.validate_centerline_keys();
+        }
         let finite = [
             ("r_up", self.r_up),
             ("r_dw", self.r_dw),
@@ -343,6 +380,35 @@ impl VesselSpec {
                 self.domain_half_width,
                 format!("the walls reach |x| = {widest}"),
             ));
+        }
+        Ok(())
+    }
+
+    /// A centerline vessel takes its shape from the file (checked when it is built): only the
+    /// domain, spacing and centerline keys apply.
+    fn validate_centerline_keys(&self) -> Result<(), VesselError> {
+        for (key, v) in [
+            ("domain_half_width", self.domain_half_width),
+            ("domain_length", self.domain_length),
+            ("radius_scale", self.radius_scale),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(key, v, "must be finite and > 0"));
+            }
+        }
+        if !(self.extend_ends.is_finite() && self.extend_ends >= 0.0) {
+            return Err(invalid(
+                "extend_ends",
+                self.extend_ends,
+                "must be finite and ≥ 0",
+            ));
+        }
+        for (key, v) in [("ds", self.ds), ("radius", self.radius)] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(invalid(key, v, "must be finite and > 0"));
+                }
+            }
         }
         Ok(())
     }

@@ -1,0 +1,544 @@
+//! Walls from a planar centerline: spline ([`CenterlineSpline`]), walls offset by ∓r along
+//! the normal (left wall −, right wall +, the normal being the tangent turned by +90°: for a
+//! vessel running down the domain the left wall is at smaller x, as the built-in vessel's),
+//! each piece resampled by arclength at ds, placed in the domain, then checked.
+//!
+//! Each wall runs from the first point's end to the last's, in up to five pieces:
+//!
+//! ```text
+//!  side ─ anchor ─ extension ─ spline through the file's points ─ extension ─ anchor ─ side
+//! ```
+//!
+//! The *extensions* (`extend_ends = L`) are straight, compliant continuations of length L
+//! along the end tangents, with the end radius. The *anchors* continue them straight to half
+//! a spacing inside the side the end meets, like the built-in open vessel's stiff anchors
+//! (`SegmentKind::Anchor` in the open layout, `Bridge` in the periodic box). An end meets a
+//! side when the ray along its outward tangent leaves the domain through that side squarely:
+//! its two wall ends then lie within h/2 of each other across the side (2r·|tan θ| ≤ h/2).
+
+use super::checks;
+use super::spline::{linear, CenterlineSpline};
+use super::{err, Placement, PlanarCenterline};
+use crate::vessel::geometry::{dist, resample_parameters, SegmentKind, WallCurve};
+use crate::vessel::shape::VesselLayout;
+use crate::vessel::VesselError;
+
+/// A domain side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DomainSide {
+    West,
+    East,
+    South,
+    North,
+}
+
+impl DomainSide {
+    pub const ALL: [DomainSide; 4] = [Self::West, Self::East, Self::South, Self::North];
+    /// Outward unit normal.
+    pub fn outward(self) -> [f64; 2] {
+        match self {
+            Self::West => [-1.0, 0.0],
+            Self::East => [1.0, 0.0],
+            Self::South => [0.0, -1.0],
+            Self::North => [0.0, 1.0],
+        }
+    }
+    /// Distance of p inside the side (negative outside); `domain` = [[x0, x1], [y0, y1]].
+    pub fn inside_distance(self, p: [f64; 2], domain: [[f64; 2]; 2]) -> f64 {
+        match self {
+            Self::West => p[0] - domain[0][0],
+            Self::East => domain[0][1] - p[0],
+            Self::South => p[1] - domain[1][0],
+            Self::North => domain[1][1] - p[1],
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::West => "west",
+            Self::East => "east",
+            Self::South => "south",
+            Self::North => "north",
+        }
+    }
+}
+
+/// Everything the builder needs besides the centerline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BuildOptions {
+    /// Lagrangian spacing along the walls (cm).
+    pub ds: f64,
+    /// Mesh width (cm).
+    pub h: f64,
+    /// [[x0, x1], [y0, y1]] (cm).
+    pub domain: [[f64; 2]; 2],
+    pub layout: VesselLayout,
+    pub placement: Placement,
+    pub radius_scale: f64,
+    /// Length of the straight compliant extension at each end (cm).
+    pub extend_ends: f64,
+    /// Half the kernel support in cells (2 for the 4-point kernels): how far a wall point's
+    /// spreading reaches.
+    pub reach_cells: f64,
+}
+
+/// Where one end of the vessel meets the domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EndPlacement {
+    pub side: DomainSide,
+    /// Lumen centre on the side, and its half-width (the end radius, cm).
+    pub center: [f64; 2],
+    pub half_width: f64,
+    /// Length of the anchor from the end to the side (cm).
+    pub anchor_length: f64,
+}
+
+/// Numbers `ibvessel geometry` prints.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GeometryReport {
+    /// Centerline length, anchors and extensions included (cm).
+    pub length: f64,
+    pub file_points: usize,
+    pub wall_points: [usize; 2],
+    /// Mean and extreme spacings along both walls (cm).
+    pub spacing: [f64; 3],
+    /// Smallest radius of curvature over the local radius, and where (cm along the spline).
+    pub min_curvature_ratio: f64,
+    pub min_curvature_at: f64,
+    pub min_radius: f64,
+    /// Narrowest wall-to-wall gap, and wall-to-side gap (away from the ends), in cells.
+    pub wall_gap_cells: f64,
+    pub side_gap_cells: f64,
+}
+
+/// The built vessel: the walls the structures layer turns into immersed curves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CenterlineWalls {
+    pub left: WallCurve,
+    pub right: WallCurve,
+    pub ds: f64,
+    /// The placed centerline, resampled at ds (anchors and extensions included).
+    pub centerline: Vec<[f64; 2]>,
+    /// Upstream (first point) and downstream (last point) ends.
+    pub ends: [EndPlacement; 2],
+    /// Extra per-point columns at every wall point: (name, [left values, right values]),
+    /// linear in the chord parameter, constant along extensions and anchors.
+    pub columns: Vec<(String, [Vec<f64>; 2])>,
+    pub warnings: Vec<String>,
+    pub report: GeometryReport,
+}
+
+/// One straight or splined piece of the centerline: σ ∈ [0, 1] ↦ (centre, normal, r, t).
+#[derive(Clone, Copy, Debug)]
+enum Piece {
+    /// From `from` along the unit `direction` for `length`, radius r, chord parameter t.
+    Straight {
+        from: [f64; 2],
+        direction: [f64; 2],
+        length: f64,
+        r: f64,
+        t: f64,
+        kind: SegmentKind,
+    },
+    Spline,
+}
+
+fn check_options(o: &BuildOptions, source: &str) -> Result<(), VesselError> {
+    let key = |k: &str, v: f64, what: &str| err(source, 0, Some(k), format!("= {v}: {what}"));
+    if !(o.ds.is_finite() && o.ds > 0.0) {
+        return Err(key("ds", o.ds, "must be finite and > 0"));
+    }
+    if !(o.h.is_finite() && o.h > 0.0) {
+        return Err(key("domain.h", o.h, "must be finite and > 0"));
+    }
+    if !(o.radius_scale.is_finite() && o.radius_scale > 0.0) {
+        return Err(key(
+            "radius_scale",
+            o.radius_scale,
+            "must be finite and > 0",
+        ));
+    }
+    if !(o.extend_ends.is_finite() && o.extend_ends >= 0.0) {
+        return Err(key(
+            "extend_ends",
+            o.extend_ends,
+            "must be finite and ≥ 0 (cm)",
+        ));
+    }
+    Ok(())
+}
+
+/// Consecutive points closer than this fraction of the centerline's extent are duplicates.
+const DUPLICATE: f64 = 1e-9;
+
+fn check_points(c: &PlanarCenterline) -> Result<(), VesselError> {
+    let n = c.points.len();
+    if n < 2 {
+        return Err(err(
+            &c.source,
+            0,
+            None,
+            format!("{n} centerline points; need at least 2"),
+        ));
+    }
+    for (i, p) in c.points.iter().enumerate() {
+        if p.iter().any(|v| !v.is_finite()) {
+            return Err(err(
+                &c.source,
+                c.lines[i],
+                None,
+                format!("point {i} is not finite"),
+            ));
+        }
+        let r = c.radius[i];
+        if !(r.is_finite() && r > 0.0) {
+            return Err(err(
+                &c.source,
+                c.lines[i],
+                Some("radius"),
+                format!("radius {r}: must be finite and > 0"),
+            ));
+        }
+    }
+    let extent = c
+        .points
+        .iter()
+        .map(|p| dist(*p, c.points[0]))
+        .fold(0.0, f64::max);
+    for i in 1..n {
+        if dist(c.points[i], c.points[i - 1]) <= DUPLICATE * extent {
+            return Err(err(
+                &c.source,
+                c.lines[i],
+                None,
+                format!("point {i} repeats the point before it: remove one of the two"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Builds and checks the walls of a planar centerline.
+pub fn build_walls(
+    centerline: &PlanarCenterline,
+    o: &BuildOptions,
+) -> Result<CenterlineWalls, VesselError> {
+    let source = centerline.source.as_str();
+    check_options(o, source)?;
+    check_points(centerline)?;
+    let mut points = centerline.points.clone();
+    let mut radius: Vec<f64> = centerline
+        .radius
+        .iter()
+        .map(|r| r * o.radius_scale)
+        .collect();
+    o.placement
+        .apply(&mut points, &mut radius, o.domain, source)?;
+    let spline = CenterlineSpline::new(&points, &radius);
+    let mut warnings = centerline.warnings.clone();
+    let (ratio, at, min_radius) = checks::curvature(&spline, &centerline.lines, source)?;
+    checks::resolution(min_radius, o.h, source, &mut warnings)?;
+    // Crossings of the file's own span first: a vessel that comes back onto itself is named
+    // as such, before its ends are judged.
+    let (l0, _) = resample_wall(&spline, &[Piece::Spline], o.ds, "left", -1.0);
+    let (r0, _) = resample_wall(&spline, &[Piece::Spline], o.ds, "right", 1.0);
+    checks::crossings([&l0, &r0], source)?;
+    let ends = end_pieces(&spline, o, source)?;
+    let pieces = pieces(&spline, &ends, o);
+    let (mut left, tl) = resample_wall(&spline, &pieces, o.ds, "left", -1.0);
+    let (mut right, tr) = resample_wall(&spline, &pieces, o.ds, "right", 1.0);
+    let params = [tl, tr];
+    let centre = resample_centre(&spline, &pieces, o.ds);
+    let placements = [ends[0].1, ends[1].1];
+    if o.layout == VesselLayout::PeriodicBox {
+        let period = checks::ends_line_up(&placements, o, source)?;
+        left.closed_periodic_y = Some(period);
+        right.closed_periodic_y = Some(period);
+    }
+    let walls = [&left, &right];
+    checks::crossings(walls, source)?;
+    let side_gap = checks::side_gaps(walls, &placements, o, source)?;
+    let wall_gap = checks::wall_gap(walls) / o.h;
+    let columns = centerline
+        .columns
+        .iter()
+        .map(|c| {
+            let at = |ts: &Vec<f64>| {
+                ts.iter()
+                    .map(|&t| linear(&spline.t, &c.values, t))
+                    .collect()
+            };
+            (c.name.clone(), [at(&params[0]), at(&params[1])])
+        })
+        .collect();
+    let spacings: Vec<f64> = walls.iter().flat_map(|w| w.spacings()).collect();
+    let mean = spacings.iter().sum::<f64>() / spacings.len().max(1) as f64;
+    let report = GeometryReport {
+        length: centre.windows(2).map(|w| dist(w[0], w[1])).sum(),
+        file_points: points.len(),
+        wall_points: [left.len(), right.len()],
+        spacing: [
+            mean,
+            spacings.iter().copied().fold(f64::INFINITY, f64::min),
+            spacings.iter().copied().fold(0.0, f64::max),
+        ],
+        min_curvature_ratio: ratio,
+        min_curvature_at: at,
+        min_radius,
+        wall_gap_cells: wall_gap,
+        side_gap_cells: side_gap,
+    };
+    Ok(CenterlineWalls {
+        left,
+        right,
+        ds: o.ds,
+        centerline: centre,
+        ends: placements,
+        columns,
+        warnings,
+        report,
+    })
+}
+
+/// For each end (first, last): its outward tangent and where it meets the domain.
+fn end_pieces(
+    spline: &CenterlineSpline,
+    o: &BuildOptions,
+    source: &str,
+) -> Result<[([f64; 2], EndPlacement); 2], VesselError> {
+    let mut out = Vec::with_capacity(2);
+    for (k, t) in [0.0, spline.length()].into_iter().enumerate() {
+        let s = spline.at(t);
+        let tan = s.tangent();
+        let out_dir = if k == 0 { [-tan[0], -tan[1]] } else { tan };
+        let tip = [
+            s.p[0] + o.extend_ends * out_dir[0],
+            s.p[1] + o.extend_ends * out_dir[1],
+        ];
+        let which = ["first", "last"][k];
+        let fail = |m: String| err(source, 0, None, format!("the {which} point's end {m}"));
+        // The side the outward ray leaves through: the smallest positive exit distance.
+        let mut best: Option<(f64, DomainSide, f64)> = None;
+        for side in DomainSide::ALL {
+            let cos = out_dir[0] * side.outward()[0] + out_dir[1] * side.outward()[1];
+            if cos <= 0.0 {
+                continue;
+            }
+            let d = side.inside_distance(tip, o.domain);
+            let along = d / cos;
+            if best.is_none_or(|b| along < b.0) {
+                best = Some((along, side, cos));
+            }
+        }
+        let Some((_, side, cos)) = best else {
+            return Err(fail("has no direction".into()));
+        };
+        let d = side.inside_distance(tip, o.domain);
+        let inside = DomainSide::ALL
+            .iter()
+            .all(|s| s.inside_distance(tip, o.domain) > 0.0);
+        if !inside || d < 0.5 * o.ds {
+            return Err(fail(format!(
+                "at ({:.4}, {:.4}) cm lies outside the domain or within ds/2 of its {} side: move it inside (placement) or shorten the centerline",
+                tip[0], tip[1], side.name()
+            )));
+        }
+        let tan_theta = (1.0 - cos * cos).max(0.0).sqrt() / cos;
+        if 2.0 * s.r * tan_theta > 0.5 * o.h {
+            return Err(fail(format!(
+                "does not meet a side squarely: it leaves through the {} side at {:.2}° from its normal, so its wall ends differ by {:.3} cells across it (at most 0.5): rotate the vessel (placement.rotate) or end the centerline with a straight run towards the side",
+                side.name(),
+                cos.clamp(-1.0, 1.0).acos().to_degrees(),
+                2.0 * s.r * tan_theta / o.h
+            )));
+        }
+        let anchor_length = (d - 0.5 * o.ds) / cos;
+        let end = [
+            tip[0] + anchor_length * out_dir[0],
+            tip[1] + anchor_length * out_dir[1],
+        ];
+        out.push((
+            out_dir,
+            EndPlacement {
+                side,
+                center: end,
+                half_width: s.r,
+                anchor_length,
+            },
+        ));
+    }
+    Ok([out[0], out[1]])
+}
+
+/// The pieces, first end to last.
+fn pieces(
+    spline: &CenterlineSpline,
+    ends: &[([f64; 2], EndPlacement); 2],
+    o: &BuildOptions,
+) -> Vec<Piece> {
+    let anchor = match o.layout {
+        VesselLayout::Open => SegmentKind::Anchor,
+        VesselLayout::PeriodicBox => SegmentKind::Bridge,
+    };
+    let (a, b) = (spline.at(0.0), spline.at(spline.length()));
+    let ([d0, e0], d1) = ([ends[0].0, ends[0].1.center], ends[1].0);
+    let back = |d: [f64; 2]| [-d[0], -d[1]];
+    let mut out = Vec::new();
+    let straight = |from, direction, length, r, t, kind| Piece::Straight {
+        from,
+        direction,
+        length,
+        r,
+        t,
+        kind,
+    };
+    let ext0 = [
+        a.p[0] + o.extend_ends * d0[0],
+        a.p[1] + o.extend_ends * d0[1],
+    ];
+    out.push(straight(
+        e0,
+        back(d0),
+        ends[0].1.anchor_length,
+        a.r,
+        0.0,
+        anchor,
+    ));
+    out.push(straight(
+        ext0,
+        back(d0),
+        o.extend_ends,
+        a.r,
+        0.0,
+        SegmentKind::Artery,
+    ));
+    out.push(Piece::Spline);
+    let t1 = spline.length();
+    out.push(straight(
+        b.p,
+        d1,
+        o.extend_ends,
+        b.r,
+        t1,
+        SegmentKind::Artery,
+    ));
+    let ext1 = [
+        b.p[0] + o.extend_ends * d1[0],
+        b.p[1] + o.extend_ends * d1[1],
+    ];
+    out.push(straight(ext1, d1, ends[1].1.anchor_length, b.r, t1, anchor));
+    out.retain(|p| !matches!(p, Piece::Straight { length, .. } if *length <= 1e-12));
+    out
+}
+
+/// Samples of one piece at σ: (wall point for `sign`, centre, chord parameter).
+fn piece_at(
+    spline: &CenterlineSpline,
+    piece: &Piece,
+    sign: f64,
+    s: f64,
+) -> ([f64; 2], [f64; 2], f64) {
+    match *piece {
+        Piece::Straight {
+            from,
+            direction,
+            length,
+            r,
+            t,
+            ..
+        } => {
+            let c = [
+                from[0] + length * s * direction[0],
+                from[1] + length * s * direction[1],
+            ];
+            let n = [-direction[1], direction[0]];
+            ([c[0] + sign * r * n[0], c[1] + sign * r * n[1]], c, t)
+        }
+        Piece::Spline => {
+            let t = spline.length() * s;
+            let p = spline.at(t);
+            let n = p.normal();
+            (
+                [p.p[0] + sign * p.r * n[0], p.p[1] + sign * p.r * n[1]],
+                p.p,
+                t,
+            )
+        }
+    }
+}
+
+fn kind_of(piece: &Piece) -> SegmentKind {
+    match piece {
+        Piece::Straight { kind, .. } => *kind,
+        Piece::Spline => SegmentKind::Artery,
+    }
+}
+
+/// Sample parameters of each piece at spacing ds for `curve` (the last piece keeps its end).
+fn piece_samples(
+    spline: &CenterlineSpline,
+    pieces: &[Piece],
+    ds: f64,
+    curve: impl Fn(([f64; 2], [f64; 2], f64)) -> [f64; 2],
+    sign: f64,
+) -> Vec<Vec<f64>> {
+    pieces
+        .iter()
+        .enumerate()
+        .map(|(k, piece)| {
+            let c = |s: f64| curve(piece_at(spline, piece, sign, s));
+            let mut sigma = resample_parameters(&c, ds);
+            if k + 1 == pieces.len() {
+                sigma.push(1.0);
+            }
+            sigma
+        })
+        .collect()
+}
+
+/// One wall and each of its points' chord parameter.
+fn resample_wall(
+    spline: &CenterlineSpline,
+    pieces: &[Piece],
+    ds: f64,
+    name: &str,
+    sign: f64,
+) -> (WallCurve, Vec<f64>) {
+    let mut curve = WallCurve {
+        name: name.to_string(),
+        points: Vec::new(),
+        segment_of_point: Vec::new(),
+        segments: Vec::new(),
+        closed_periodic_y: None,
+    };
+    let mut ts = Vec::new();
+    let samples = piece_samples(spline, pieces, ds, |(w, _, _)| w, sign);
+    for (piece, sigma) in pieces.iter().zip(samples) {
+        let kind = kind_of(piece);
+        let start = curve.points.len();
+        for s in sigma {
+            let (p, _, t) = piece_at(spline, piece, sign, s);
+            curve.points.push(p);
+            curve.segment_of_point.push(kind);
+            ts.push(t);
+        }
+        match curve.segments.last_mut() {
+            Some((last, range)) if *last == kind => range.end = curve.points.len(),
+            _ => curve.segments.push((kind, start..curve.points.len())),
+        }
+    }
+    (curve, ts)
+}
+
+/// The centerline itself at spacing ds.
+fn resample_centre(spline: &CenterlineSpline, pieces: &[Piece], ds: f64) -> Vec<[f64; 2]> {
+    let samples = piece_samples(spline, pieces, ds, |(_, c, _)| c, 0.0);
+    pieces
+        .iter()
+        .zip(samples)
+        .flat_map(|(piece, sigma)| {
+            sigma
+                .into_iter()
+                .map(move |s| piece_at(spline, piece, 0.0, s).1)
+        })
+        .collect()
+}

@@ -1,0 +1,237 @@
+//! The builder's checks: folding walls, resolution, crossings, walls near the sides, and the
+//! periodic wrap. Each failure is an error naming the file and, where it applies, the line.
+
+use super::build::{BuildOptions, DomainSide, EndPlacement};
+use super::err;
+use super::spline::CenterlineSpline;
+use crate::vessel::geometry::{dist, WallCurve};
+use crate::vessel::VesselError;
+
+/// Samples per spline interval for the curvature scan.
+const SCAN: usize = 32;
+
+/// Scans the spline: (min radius of curvature / r, where (t), min r). A radius at or above
+/// the local radius of curvature folds the inner wall: an error at the interval's line.
+pub(super) fn curvature(
+    spline: &CenterlineSpline,
+    lines: &[usize],
+    source: &str,
+) -> Result<(f64, f64, f64), VesselError> {
+    let (mut ratio, mut at, mut min_r) = (f64::INFINITY, 0.0, f64::INFINITY);
+    for i in 0..spline.t.len() - 1 {
+        let (a, b) = (spline.t[i], spline.t[i + 1]);
+        for k in 0..=SCAN {
+            let t = a + (b - a) * k as f64 / SCAN as f64;
+            let p = spline.at(t);
+            if !(p.r.is_finite() && p.r > 0.0) {
+                return Err(err(
+                    source,
+                    lines[i + 1],
+                    Some("radius"),
+                    format!("the splined radius falls to {:.4} cm between points {i} and {}: smooth the radius or add points", p.r, i + 1),
+                ));
+            }
+            min_r = min_r.min(p.r);
+            let kappa = p.curvature().abs();
+            let q = if kappa > 0.0 {
+                1.0 / (kappa * p.r)
+            } else {
+                f64::INFINITY
+            };
+            if !q.is_finite() && kappa.is_nan() {
+                return Err(err(
+                    source,
+                    lines[i + 1],
+                    None,
+                    "the centerline's curvature is not finite here",
+                ));
+            }
+            if q < ratio {
+                (ratio, at) = (q, t);
+            }
+            if q <= 1.0 {
+                return Err(err(
+                    source,
+                    lines[i + 1],
+                    Some("radius"),
+                    format!(
+                        "radius {:.4} cm exceeds the centerline's radius of curvature {:.4} cm between points {i} and {}: the inner wall would fold; reduce the radius (radius_scale) or smooth the bend",
+                        p.r,
+                        1.0 / kappa,
+                        i + 1
+                    ),
+                ));
+            }
+        }
+    }
+    Ok((ratio, at, min_r))
+}
+
+/// The grid must resolve the lumen: r < 2h is an error, r < 4h a warning.
+pub(super) fn resolution(
+    min_r: f64,
+    h: f64,
+    source: &str,
+    warnings: &mut Vec<String>,
+) -> Result<(), VesselError> {
+    let cells = min_r / h;
+    if cells < 2.0 {
+        return Err(err(
+            source,
+            0,
+            Some("radius"),
+            format!("the narrowest radius {min_r:.4} cm is {cells:.2} cells (< 2): the grid cannot resolve the lumen; refine the grid or scale the vessel up"),
+        ));
+    }
+    if cells < 4.0 {
+        warnings.push(format!(
+            "{source}: the narrowest radius {min_r:.4} cm is only {cells:.2} cells (< 4): the lumen is barely resolved"
+        ));
+    }
+    Ok(())
+}
+
+/// In the periodic box both ends must continue each other through the wrap in y: the first
+/// on the north side, the last on the south, at the same x and radius. Returns the period.
+pub(super) fn ends_line_up(
+    ends: &[EndPlacement; 2],
+    o: &BuildOptions,
+    source: &str,
+) -> Result<f64, VesselError> {
+    let fail = |m: String| {
+        err(
+            source,
+            0,
+            Some("layout"),
+            format!("{m}: in the periodic box the ends must line up through the wrap; use layout = \"open\" for a vessel with an inlet and an outlet"),
+        )
+    };
+    let [a, b] = ends;
+    if a.side != DomainSide::North || b.side != DomainSide::South {
+        return Err(fail(format!(
+            "the ends meet the {} and {} sides (need the first on north, the last on south)",
+            a.side.name(),
+            b.side.name()
+        )));
+    }
+    let tol = 0.1 * o.ds;
+    if (a.center[0] - b.center[0]).abs() > tol || (a.half_width - b.half_width).abs() > tol {
+        return Err(fail(format!(
+            "the ends are at x = {:.4} and {:.4} cm with radii {:.4} and {:.4} cm (need equal within {tol:.2e})",
+            a.center[0], b.center[0], a.half_width, b.half_width
+        )));
+    }
+    Ok(o.domain[1][1] - o.domain[1][0])
+}
+
+fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// Whether the closed segments pq and rs share a point.
+fn segments_meet(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
+    let boxes = p[0].min(q[0]) <= r[0].max(s[0])
+        && r[0].min(s[0]) <= p[0].max(q[0])
+        && p[1].min(q[1]) <= r[1].max(s[1])
+        && r[1].min(s[1]) <= p[1].max(q[1]);
+    if !boxes {
+        return false;
+    }
+    let (d1, d2) = (orient(p, q, r), orient(p, q, s));
+    let (d3, d4) = (orient(r, s, p), orient(r, s, q));
+    d1 * d2 <= 0.0 && d3 * d4 <= 0.0
+}
+
+/// Walls that cross each other or themselves anywhere (every pair of non-adjacent segments).
+pub(super) fn crossings(walls: [&WallCurve; 2], source: &str) -> Result<(), VesselError> {
+    for (a, wa) in walls.iter().enumerate() {
+        for (b, wb) in walls.iter().enumerate().skip(a) {
+            let (pa, pb) = (&wa.points, &wb.points);
+            for i in 0..pa.len().saturating_sub(1) {
+                let start = if a == b { i + 2 } else { 0 };
+                for j in start..pb.len().saturating_sub(1) {
+                    if segments_meet(pa[i], pa[i + 1], pb[j], pb[j + 1]) {
+                        let what = if a == b {
+                            format!("the {} wall crosses itself", wa.name)
+                        } else {
+                            "the left and right walls cross".to_string()
+                        };
+                        return Err(err(
+                            source,
+                            0,
+                            None,
+                            format!(
+                                "{what} near ({:.4}, {:.4}) cm: the vessel comes back onto itself; reduce the radius or separate the bends",
+                                pa[i][0], pa[i][1]
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Walls within the kernel's reach of a side away from the ends are an error. Returns the
+/// narrowest wall-to-side gap in cells away from the ends.
+pub(super) fn side_gaps(
+    walls: [&WallCurve; 2],
+    ends: &[EndPlacement; 2],
+    o: &BuildOptions,
+    source: &str,
+) -> Result<f64, VesselError> {
+    let reach = o.reach_cells * o.h;
+    let mut narrowest = f64::INFINITY;
+    for w in walls {
+        let n = w.points.len();
+        for side in DomainSide::ALL {
+            let d = |k: usize| side.inside_distance(w.points[k], o.domain);
+            // The ends meeting this side come within reach of it by design.
+            let mut lo = 0;
+            if ends[0].side == side {
+                while lo < n && d(lo) < reach {
+                    lo += 1;
+                }
+            }
+            let mut hi = n;
+            if ends[1].side == side {
+                while hi > lo && d(hi - 1) < reach {
+                    hi -= 1;
+                }
+            }
+            for k in lo..hi {
+                let gap = d(k);
+                narrowest = narrowest.min(gap / o.h);
+                if gap < reach {
+                    return Err(err(
+                        source,
+                        0,
+                        None,
+                        format!(
+                            "the {} wall comes within {:.3} cells of the {} side at ({:.4}, {:.4}) cm, inside the kernel's reach ({} cells): move the vessel (placement) or enlarge the domain",
+                            w.name,
+                            gap / o.h,
+                            side.name(),
+                            w.points[k][0],
+                            w.points[k][1],
+                            o.reach_cells
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(narrowest)
+}
+
+/// The narrowest distance between a left and a right wall point (cm).
+pub(super) fn wall_gap(walls: [&WallCurve; 2]) -> f64 {
+    let mut best = f64::INFINITY;
+    for p in &walls[0].points {
+        for q in &walls[1].points {
+            best = best.min(dist(*p, *q));
+        }
+    }
+    best
+}

@@ -1,0 +1,332 @@
+//! Custom vessels from the centerline files of the tools researchers use (formats:
+//! geometry/README.md).
+//!
+//! Reading and building are separate layers. [`load`] detects the format (by extension, then
+//! by content), reads it into one [`Centerline`] — 3D points, radii, extra per-point columns,
+//! the source line of every point — converts units and projects a 3D centerline onto its
+//! best-fit plane. [`build::build_walls`] then smooths it, offsets the walls, places the vessel
+//! in the domain and checks the result. Every error names the file, the line and the column or
+//! key at fault ([`VesselError::Centerline`]).
+
+pub mod build;
+mod checks;
+mod csv_table;
+mod dat;
+pub mod ib2d;
+mod placement;
+mod plane;
+mod pth;
+pub mod scene;
+mod spline;
+mod vtk;
+
+pub use build::{
+    build_walls, BuildOptions, CenterlineWalls, DomainSide, EndPlacement, GeometryReport,
+};
+pub use placement::Placement;
+pub use scene::{open_lumens, scene_walls};
+pub use spline::CenterlineSpline;
+
+use super::VesselError;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Length unit of a centerline file.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Units {
+    #[default]
+    Cm,
+    /// VMTK and 3D Slicer work in millimetres.
+    Mm,
+    M,
+}
+
+impl Units {
+    /// Centimetres per unit.
+    pub fn to_cm(self) -> f64 {
+        match self {
+            Units::Cm => 1.0,
+            Units::Mm => 0.1,
+            Units::M => 100.0,
+        }
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Units::Cm => "cm",
+            Units::Mm => "mm",
+            Units::M => "m",
+        }
+    }
+}
+
+/// Which reader produced a centerline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Csv,
+    /// VTK PolyData (`.vtp` XML or legacy `.vtk`): VMTK or 3D Slicer.
+    Vtk,
+    /// VMTK's whitespace point-data table.
+    VmtkDat,
+    /// SimVascular path (`.pth` XML).
+    SimVascularPath,
+}
+
+/// One named per-point column besides position and radius (stiffness, damping, ...).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Column {
+    pub name: String,
+    pub values: Vec<f64>,
+}
+
+/// A centerline as read, in centimetres after [`load`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Centerline {
+    /// Points in file order (the first is the upstream end), [x, y, z].
+    pub points: Vec<[f64; 3]>,
+    /// Lumen radius at each point; `None` when the format has none (SimVascular paths).
+    pub radius: Option<Vec<f64>>,
+    /// Extra per-point columns, in file order.
+    pub columns: Vec<Column>,
+    /// 1-based source line of each point (0 where the format has no lines).
+    pub lines: Vec<usize>,
+    /// The file, for messages.
+    pub source: String,
+    pub format: Format,
+    /// Units the file itself declares (`x_cm` headers); `None`: the caller says.
+    pub declared_units: Option<Units>,
+}
+
+/// What [`load`] needs besides the file.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadOptions {
+    /// The unit of the file's numbers, when it does not say (scene `units`).
+    pub units: Option<Units>,
+    /// A constant radius in cm for formats without radii (scene `radius`).
+    pub radius: Option<f64>,
+    /// Radius along the centerline as (arclength fraction ∈ [0, 1], radius in cm) pairs,
+    /// interpolated linearly (scene `radius_table`).
+    pub radius_table: Option<Vec<[f64; 2]>>,
+}
+
+/// A 2D centerline: the plane projection of a [`Centerline`], in cm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarCenterline {
+    pub points: Vec<[f64; 2]>,
+    pub radius: Vec<f64>,
+    pub columns: Vec<Column>,
+    pub lines: Vec<usize>,
+    pub source: String,
+    /// Messages for the user (the out-of-plane distance of a 3D file).
+    pub warnings: Vec<String>,
+}
+
+pub(crate) fn err(
+    file: &str,
+    line: usize,
+    column: Option<&str>,
+    message: impl Into<String>,
+) -> VesselError {
+    VesselError::Centerline {
+        file: file.to_string(),
+        line,
+        column: column.map(str::to_string),
+        message: message.into(),
+    }
+}
+
+/// Reads a centerline file of any supported format (IB2d structures: [`ib2d`]).
+pub fn read(path: impl AsRef<Path>) -> Result<Centerline, VesselError> {
+    let path = path.as_ref();
+    let file = path.display().to_string();
+    let bytes =
+        std::fs::read(path).map_err(|e| err(&file, 0, None, format!("cannot read: {e}")))?;
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match detect(ext.as_deref(), &bytes) {
+        Some(Format::Vtk) => vtk::read(path, &file, &bytes),
+        Some(format) => {
+            let text = String::from_utf8(bytes)
+                .map_err(|_| err(&file, 0, None, "not UTF-8 text"))?;
+            parse(&text, &file, format)
+        }
+        None => Err(err(
+            &file,
+            0,
+            None,
+            "unknown centerline format: expected .csv, .vtp/.vtk (VMTK, 3D Slicer), .dat (VMTK) or .pth (SimVascular); IB2d .vertex files are structures (`ibvessel geometry`)",
+        )),
+    }
+}
+
+/// Parses centerline text of a known text format (`source` names it in errors).
+pub fn parse(text: &str, source: &str, format: Format) -> Result<Centerline, VesselError> {
+    match format {
+        Format::Csv => csv_table::parse(text, source),
+        Format::VmtkDat => dat::parse(text, source),
+        Format::SimVascularPath => pth::parse(text, source),
+        Format::Vtk => vtk::parse_text(text, source),
+    }
+}
+
+/// The format from the extension, else from the first bytes.
+fn detect(ext: Option<&str>, bytes: &[u8]) -> Option<Format> {
+    match ext {
+        Some("csv") => return Some(Format::Csv),
+        Some("vtp" | "vtk") => return Some(Format::Vtk),
+        Some("dat") => return Some(Format::VmtkDat),
+        Some("pth") => return Some(Format::SimVascularPath),
+        _ => {}
+    }
+    let head = String::from_utf8_lossy(&bytes[..bytes.len().min(512)]);
+    let head = head.trim_start();
+    if head.starts_with("# vtk DataFile") || head.contains("<VTKFile") {
+        Some(Format::Vtk)
+    } else if head.contains("<path") || head.contains("<format") {
+        Some(Format::SimVascularPath)
+    } else if head
+        .lines()
+        .find(|l| !l.trim().is_empty() && !l.starts_with('#'))?
+        .contains(',')
+    {
+        Some(Format::Csv)
+    } else {
+        Some(Format::VmtkDat)
+    }
+}
+
+/// Reads, converts to cm, supplies the radius where the format has none, and projects onto
+/// the best-fit plane.
+pub fn load(
+    path: impl AsRef<Path>,
+    options: &LoadOptions,
+) -> Result<PlanarCenterline, VesselError> {
+    let c = read(path)?;
+    prepare(c, options)
+}
+
+/// Units, radius and plane of a read centerline.
+pub fn prepare(mut c: Centerline, options: &LoadOptions) -> Result<PlanarCenterline, VesselError> {
+    let units = match (c.declared_units, options.units) {
+        (Some(d), Some(o)) if d != o => {
+            return Err(err(
+                &c.source,
+                0,
+                Some("units"),
+                format!(
+                    "the file's columns are in {} but the scene says units = \"{}\": remove the scene key or fix the header",
+                    d.name(),
+                    o.name()
+                ),
+            ))
+        }
+        (Some(d), _) => d,
+        (None, o) => o.unwrap_or_default(),
+    };
+    let k = units.to_cm();
+    for p in &mut c.points {
+        for v in p.iter_mut() {
+            *v *= k;
+        }
+    }
+    if c.points.len() < 2 {
+        return Err(err(
+            &c.source,
+            0,
+            None,
+            format!("{} centerline points; need at least 2", c.points.len()),
+        ));
+    }
+    let radius = match (c.radius.take(), options) {
+        (Some(r), LoadOptions { radius: None, radius_table: None, .. }) => {
+            r.into_iter().map(|v| v * k).collect()
+        }
+        (_, LoadOptions { radius: Some(r), radius_table: None, .. }) => vec![*r; c.points.len()],
+        (_, LoadOptions { radius: None, radius_table: Some(t), .. }) => {
+            radius_from_table(&c.points, t, &c.source)?
+        }
+        (None, LoadOptions { radius: None, radius_table: None, .. }) => {
+            return Err(err(
+                &c.source,
+                0,
+                Some("radius"),
+                "the file has no radii: give the scene key `radius = R` (cm) or `radius_table = [[fraction, R], ...]`",
+            ))
+        }
+        (_, _) => {
+            return Err(err(
+                &c.source,
+                0,
+                Some("radius"),
+                "give either `radius` or `radius_table`, not both",
+            ))
+        }
+    };
+    for (i, r) in radius.iter().enumerate() {
+        if !(r.is_finite() && *r > 0.0) {
+            return Err(err(
+                &c.source,
+                c.lines[i],
+                Some("radius"),
+                format!("radius {r} at point {i}: must be finite and > 0"),
+            ));
+        }
+    }
+    let (points, warnings) = plane::project(&c.points, &radius, &c.source)?;
+    Ok(PlanarCenterline {
+        points,
+        radius,
+        columns: c.columns,
+        lines: c.lines,
+        source: c.source,
+        warnings,
+    })
+}
+
+/// Radii from (arclength fraction, radius) pairs, linear between them, constant beyond.
+fn radius_from_table(
+    points: &[[f64; 3]],
+    table: &[[f64; 2]],
+    source: &str,
+) -> Result<Vec<f64>, VesselError> {
+    let bad = |m: String| err(source, 0, Some("radius_table"), m);
+    if table.is_empty() {
+        return Err(bad("is empty: give [[fraction, radius], ...]".into()));
+    }
+    for w in table.windows(2) {
+        if !(w[1][0] > w[0][0]) {
+            return Err(bad(format!(
+                "fractions must increase ({} after {})",
+                w[1][0], w[0][0]
+            )));
+        }
+    }
+    if table.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(bad("values must be finite".into()));
+    }
+    let mut s = vec![0.0];
+    for w in points.windows(2) {
+        let d = ((w[1][0] - w[0][0]).powi(2)
+            + (w[1][1] - w[0][1]).powi(2)
+            + (w[1][2] - w[0][2]).powi(2))
+        .sqrt();
+        s.push(s.last().copied().unwrap_or(0.0) + d);
+    }
+    let total = s.last().copied().unwrap_or(0.0).max(f64::MIN_POSITIVE);
+    Ok(s.iter()
+        .map(|&si| {
+            let f = si / total;
+            let j = table.partition_point(|e| e[0] <= f);
+            if j == 0 {
+                table[0][1]
+            } else if j == table.len() {
+                table[j - 1][1]
+            } else {
+                let (a, b) = (table[j - 1], table[j]);
+                a[1] + (b[1] - a[1]) * (f - a[0]) / (b[0] - a[0])
+            }
+        })
+        .collect())
+}
