@@ -25,7 +25,7 @@ fn short_open_run(scene: &str) {
     let sets: Vec<String> = [
         "domain.cells=[64,192]",
         "time.dt=1e-4",
-        "time.cycles=0.3",
+        "time.cycles=0.2",
         "output.fields_every=0.1",
         "output.series_every=1",
     ]

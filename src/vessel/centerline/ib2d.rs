@@ -90,7 +90,7 @@ fn table(path: &Path, width: usize, what: &str) -> Result<Vec<(usize, Vec<f64>)>
 }
 
 fn index(v: f64, n: usize, file: &Path, line: usize) -> Result<usize, VesselError> {
-    if v.fract() != 0.0 || v < 1.0 || v > n as f64 {
+    if v.fract() != 0.0 || !(1.0..=n as f64).contains(&v) {
         return Err(err(
             &file.display().to_string(),
             line,

@@ -296,7 +296,7 @@ fn radius_from_table(
         return Err(bad("is empty: give [[fraction, radius], ...]".into()));
     }
     for w in table.windows(2) {
-        if !(w[1][0] > w[0][0]) {
+        if w[1][0].is_nan() || w[1][0] <= w[0][0] {
             return Err(bad(format!(
                 "fractions must increase ({} after {})",
                 w[1][0], w[0][0]

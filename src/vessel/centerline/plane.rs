@@ -49,7 +49,7 @@ fn best_normal(points: &[V3], c: V3) -> Option<V3> {
     let s = eig.S().column_vector();
     let u = eig.U();
     let col = |k: usize| [u[(0, k)], u[(1, k)], u[(2, k)]];
-    if !(s[2] > 0.0) {
+    if s[2].is_nan() || s[2] <= 0.0 {
         return None;
     }
     if s[1] <= 1e-20 * s[2] {
