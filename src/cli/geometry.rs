@@ -37,7 +37,7 @@ pub fn describe(w: &CenterlineWalls, h: f64, out: &mut impl Write) -> std::io::R
     writeln!(out, "curvature: smallest radius of curvature / local radius = {:.3} (at {:.4} cm along the file's span)", r.min_curvature_ratio, r.min_curvature_at)?;
     writeln!(
         out,
-        "gaps: narrowest wall to wall {:.2} cells, wall to side (away from the ends) {:.2} cells",
+        "gaps: narrowest wall to wall {:.2} cells, wall to a side no end meets {:.2} cells",
         r.wall_gap_cells, r.side_gap_cells
     )?;
     for (name, e) in ["inlet (first point)", "outlet (last point)"]

@@ -180,10 +180,10 @@ pub struct VesselSpec {
     pub extend_ends: f64,
     /// Constant radius (cm) for a centerline file without radii (SimVascular paths).
     #[serde(default)]
-    pub radius: Option<f64>,
+    pub centerline_radius: Option<f64>,
     /// Radius along the centerline as [arclength fraction, radius in cm] pairs.
     #[serde(default)]
-    pub radius_table: Option<Vec<[f64; 2]>>,
+    pub centerline_radius_table: Option<Vec<[f64; 2]>>,
 }
 
 fn one() -> f64 {
@@ -213,8 +213,8 @@ impl Default for VesselSpec {
             placement: Default::default(),
             radius_scale: 1.0,
             extend_ends: 0.0,
-            radius: None,
-            radius_table: None,
+            centerline_radius: None,
+            centerline_radius_table: None,
         }
     }
 }
@@ -403,7 +403,10 @@ impl VesselSpec {
                 "must be finite and ≥ 0",
             ));
         }
-        for (key, v) in [("ds", self.ds), ("radius", self.radius)] {
+        for (key, v) in [
+            ("ds", self.ds),
+            ("centerline_radius", self.centerline_radius),
+        ] {
             if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(invalid(key, v, "must be finite and > 0"));

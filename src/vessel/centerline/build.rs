@@ -105,7 +105,7 @@ pub struct GeometryReport {
     pub min_curvature_ratio: f64,
     pub min_curvature_at: f64,
     pub min_radius: f64,
-    /// Narrowest wall-to-wall gap, and wall-to-side gap (away from the ends), in cells.
+    /// Narrowest wall-to-wall gap, and wall-to-side gap (to the sides no end meets), in cells.
     pub wall_gap_cells: f64,
     pub side_gap_cells: f64,
 }

@@ -174,7 +174,7 @@ pub(super) fn crossings(walls: [&WallCurve; 2], source: &str) -> Result<(), Vess
 }
 
 /// Walls within the kernel's reach of a side away from the ends are an error. Returns the
-/// narrowest wall-to-side gap in cells away from the ends.
+/// narrowest wall-to-side gap in cells to the sides no end meets.
 pub(super) fn side_gaps(
     walls: [&WallCurve; 2],
     ends: &[EndPlacement; 2],
@@ -200,9 +200,14 @@ pub(super) fn side_gaps(
                     hi -= 1;
                 }
             }
+            let met = ends.iter().any(|e| e.side == side);
             for k in lo..hi {
                 let gap = d(k);
-                narrowest = narrowest.min(gap / o.h);
+                if !met {
+                    // Beside the ends' own sides the walls necessarily come near: the
+                    // narrowest gap reported is to the other sides.
+                    narrowest = narrowest.min(gap / o.h);
+                }
                 if gap < reach {
                     return Err(err(
                         source,

@@ -102,10 +102,10 @@ pub struct Centerline {
 pub struct LoadOptions {
     /// The unit of the file's numbers, when it does not say (scene `units`).
     pub units: Option<Units>,
-    /// A constant radius in cm for formats without radii (scene `radius`).
+    /// A constant radius in cm for formats without radii (scene `centerline_radius`).
     pub radius: Option<f64>,
     /// Radius along the centerline as (arclength fraction ∈ [0, 1], radius in cm) pairs,
-    /// interpolated linearly (scene `radius_table`).
+    /// interpolated linearly (scene `centerline_radius_table`).
     pub radius_table: Option<Vec<[f64; 2]>>,
 }
 
@@ -252,7 +252,7 @@ pub fn prepare(mut c: Centerline, options: &LoadOptions) -> Result<PlanarCenterl
                 &c.source,
                 0,
                 Some("radius"),
-                "the file has no radii: give the scene key `radius = R` (cm) or `radius_table = [[fraction, R], ...]`",
+                "the file has no radii: give the scene key `centerline_radius = R` (cm) or `centerline_radius_table = [[fraction, R], ...]`",
             ))
         }
         (_, _) => {
@@ -260,7 +260,7 @@ pub fn prepare(mut c: Centerline, options: &LoadOptions) -> Result<PlanarCenterl
                 &c.source,
                 0,
                 Some("radius"),
-                "give either `radius` or `radius_table`, not both",
+                "give either `centerline_radius` or `centerline_radius_table`, not both",
             ))
         }
     };
@@ -291,7 +291,7 @@ fn radius_from_table(
     table: &[[f64; 2]],
     source: &str,
 ) -> Result<Vec<f64>, VesselError> {
-    let bad = |m: String| err(source, 0, Some("radius_table"), m);
+    let bad = |m: String| err(source, 0, Some("centerline_radius_table"), m);
     if table.is_empty() {
         return Err(bad("is empty: give [[fraction, radius], ...]".into()));
     }

@@ -1,6 +1,6 @@
 //! SimVascular path files (`.pth`, XML): the interpolated `path_point`s of the first
 //! `path_element`, each with a `pos` element whose `x`, `y`, `z` attributes give the point. A
-//! path has no radius: the scene gives `radius` or `radius_table`.
+//! path has no radius: the scene gives `centerline_radius` or `centerline_radius_table`.
 
 use super::{err, Centerline, Format};
 use crate::vessel::VesselError;

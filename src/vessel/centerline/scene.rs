@@ -21,8 +21,8 @@ pub fn scene_walls(
     let path = spec.centerline.as_ref()?;
     let options = LoadOptions {
         units: spec.units,
-        radius: spec.radius,
-        radius_table: spec.radius_table.clone(),
+        radius: spec.centerline_radius,
+        radius_table: spec.centerline_radius_table.clone(),
     };
     Some(load(path, &options).and_then(|c| {
         build_walls(
