@@ -24,6 +24,7 @@ pub mod poisson_fft;
 pub mod scenario;
 pub mod scene;
 pub mod simulation;
+pub mod sparse_lu;
 pub mod structures;
 pub mod units;
 pub mod validate;

@@ -33,10 +33,7 @@ use super::stability::{
     damping_dt, oscillator_dt, stretching_dt, target_dt, DtLimit, StabilityContext,
 };
 use crate::fluid::FluidSolver;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par};
+use crate::sparse_lu::SparseLu;
 use sprs::TriMat;
 
 /// The assumed wall mass as a fraction θ of the kernel's fluid mass `m_f`: the local model is
@@ -64,9 +61,7 @@ pub struct StiffError {
 /// A factorisation of `W + β K` for one `Δt`.
 struct Factored {
     dt: f64,
-    symbolic: SymbolicLu<usize>,
-    numeric: NumericLu<usize, f64>,
-    mem: MemBuffer,
+    lu: SparseLu,
 }
 
 /// The implicit-bending filter of one curve: `F ← (I + β B)⁻¹ F`.
@@ -177,37 +172,8 @@ impl StiffWall {
     }
 
     fn factor(&mut self, dt: f64) -> Result<(), String> {
-        let n = self.ds.len();
-        let csc = self.matrix(dt);
-        let (indptr, indices, data) = (csc.indptr(), csc.indices(), csc.data());
-        let indptr = indptr.to_proper();
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &indptr, None, indices);
-        let mat = SparseColMatRef::new(sym, data);
-        let fe = |e: &dyn std::fmt::Debug| format!("{e:?}");
-        let symbolic = factorize_symbolic_lu(sym, Default::default()).map_err(|e| fe(&e))?;
-        let mut numeric = NumericLu::new();
-        let par = Par::Seq;
-        let mut fmem = MemBuffer::try_new(
-            symbolic.factorize_numeric_lu_scratch::<f64>(par, Default::default()),
-        )
-        .map_err(|e| fe(&e))?;
-        symbolic
-            .factorize_numeric_lu(
-                &mut numeric,
-                mat,
-                par,
-                MemStack::new(&mut fmem),
-                Default::default(),
-            )
-            .map_err(|e| fe(&e))?;
-        let mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(2, par))
-            .map_err(|e| fe(&e))?;
-        self.factored = Some(Factored {
-            dt,
-            symbolic,
-            numeric,
-            mem,
-        });
+        let lu = SparseLu::factor(&self.matrix(dt), 2)?;
+        self.factored = Some(Factored { dt, lu });
         Ok(())
     }
 
@@ -235,13 +201,7 @@ impl StiffWall {
             self.buf[n + k] = f[1] * d;
         }
         let fac = self.factored.as_mut().expect("factored above");
-        let lu = LuRef::new_unchecked(&fac.symbolic, &fac.numeric);
-        lu.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(&mut self.buf, n, 2),
-            Par::Seq,
-            MemStack::new(&mut fac.mem),
-        );
+        fac.lu.solve_in_place(&mut self.buf[..2 * n]);
         for (k, f) in force.iter_mut().enumerate() {
             *f = [self.buf[k], self.buf[n + k]];
         }

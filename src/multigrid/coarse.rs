@@ -4,22 +4,16 @@
 
 use super::level::Level;
 use super::spec::MgError;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par};
+use crate::sparse_lu::SparseLu;
 use ndarray::{ArrayView2, ArrayViewMut2};
 use sprs::TriMat;
 
 pub(crate) struct CoarseSolver {
     nx: usize,
     ny: usize,
-    symbolic: SymbolicLu<usize>,
-    numeric: NumericLu<usize, f64>,
+    lu: SparseLu,
     /// Right-hand side / solution vector, reused every solve.
     buf: Vec<f64>,
-    /// Solve workspace, sized once so that a solve does not allocate.
-    mem: MemBuffer,
     pin: Option<usize>,
     active: Vec<bool>,
 }
@@ -62,38 +56,12 @@ impl CoarseSolver {
         // sprs sums duplicate triplets (a 2-cell periodic axis couples a cell to one
         // neighbour twice), which is the operator we want.
         let csc: sprs::CsMat<f64> = tri.to_csc();
-        let (indptr, indices, data) = (csc.indptr(), csc.indices(), csc.data());
-        let indptr = indptr.to_proper();
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &indptr, None, indices);
-        let mat = SparseColMatRef::new(sym, data);
-        let fe = |e: &dyn std::fmt::Debug| MgError::Factorisation(format!("{e:?}"));
-        let symbolic = factorize_symbolic_lu(sym, Default::default()).map_err(|e| fe(&e))?;
-        let mut numeric = NumericLu::new();
-        // Sequential numeric factorisation: on two cores it beats the parallel one, and it
-        // is done once.
-        let par = Par::Seq;
-        let mut fmem = MemBuffer::try_new(
-            symbolic.factorize_numeric_lu_scratch::<f64>(par, Default::default()),
-        )
-        .map_err(|e| fe(&e))?;
-        symbolic
-            .factorize_numeric_lu(
-                &mut numeric,
-                mat,
-                par,
-                MemStack::new(&mut fmem),
-                Default::default(),
-            )
-            .map_err(|e| fe(&e))?;
-        let mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, par))
-            .map_err(|e| fe(&e))?;
+        let lu = SparseLu::factor(&csc, 1).map_err(MgError::Factorisation)?;
         Ok(CoarseSolver {
             nx,
             ny,
-            symbolic,
-            numeric,
+            lu,
             buf: vec![0.0; n],
-            mem,
             pin,
             active,
         })
@@ -115,13 +83,7 @@ impl CoarseSolver {
             };
         }
         let n = self.buf.len();
-        let lu = LuRef::new_unchecked(&self.symbolic, &self.numeric);
-        lu.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(&mut self.buf, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-        );
+        self.lu.solve_in_place(&mut self.buf);
         // The pinned problem's solution differs from a mean-free one by a constant.
         let shift = if self.pin.is_some() {
             self.buf.iter().sum::<f64>() / n as f64

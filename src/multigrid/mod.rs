@@ -192,6 +192,7 @@ impl Multigrid {
         );
     }
 
+    // Long by design: the cycle loop with its stopping test, the mean fixing of singular problems and the statistics in one place, so the stopping logic reads as one piece.
     fn drive(&mut self, rhs: ArrayView2<f64>, mut x: ArrayViewMut2<f64>, op: Op) -> SolveStats {
         self.check_shape(rhs.shape());
         self.check_shape(x.shape());
