@@ -49,6 +49,30 @@ pub fn memory_bandwidth(repeats: usize) -> Bandwidth {
     }
 }
 
+/// The yardstick of `ibvessel bench step`: the fastest of `repeats` periodic FFT Poisson solves
+/// (after one warm-up) on an `nx × ny` grid of spacing `hx × hy`, in ms, on the current rayon
+/// pool. The right-hand side is a smooth mode; the FFT's cost does not depend on it.
+pub fn fft_poisson_ms(nx: usize, ny: usize, hx: f64, hy: f64, repeats: usize) -> f64 {
+    let mut fft = crate::poisson_fft::FftPoisson::new(nx, ny, hx, hy);
+    let (kx, ky) = (
+        2.0 * std::f64::consts::PI / nx as f64,
+        2.0 * std::f64::consts::PI / ny as f64,
+    );
+    let rhs = ndarray::Array2::from_shape_fn((ny + 2, nx + 2), |(j, i)| {
+        (kx * i as f64).sin() * (ky * j as f64).cos()
+    });
+    let mut x = ndarray::Array2::zeros((ny + 2, nx + 2));
+    let mut best = f64::INFINITY;
+    for rep in 0..=repeats.max(1) {
+        let t = Instant::now();
+        fft.solve(rhs.view(), x.view_mut());
+        if rep > 0 {
+            best = best.min(t.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    best
+}
+
 /// Bytes one call of a kernel moves per finest-level position (8-byte values, every array
 /// streamed once per pass; reads of neighbours in cache not counted again).
 #[derive(Clone, Copy, Debug, PartialEq)]

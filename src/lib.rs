@@ -19,6 +19,7 @@ pub mod multigrid;
 pub mod open_vessel;
 pub mod output;
 pub mod periodic_box;
+pub mod phase_times;
 pub mod plots;
 pub mod poisson_fft;
 pub mod scenario;

@@ -5,6 +5,7 @@
 //! own usage errors also exit with 2).
 
 mod batch;
+mod bench_step;
 pub mod check;
 mod compare;
 mod progress;
@@ -62,12 +63,44 @@ pub enum Command {
         suite: Suite,
     },
     /// Time the solvers: multigrid against the FFT, and a full fluid step, with 1 and 2
-    /// threads (numbers for docs/benchmarks.md; nothing is asserted)
+    /// threads (numbers for docs/benchmarks.md; nothing is asserted); `bench step` times a
+    /// scene's coupled step by phase
     Bench {
         /// Only the 256×1024 grid and fewer repetitions
         #[arg(long)]
         quick: bool,
+        #[command(subcommand)]
+        what: Option<BenchCommand>,
     },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// Time a scene's coupled step (`Simulation::advance`, as `run` takes it) by phase after a
+    /// warm-up, against one FFT Poisson solve on the same grid; the last line is
+    /// `ms_per_step=<ms> fft_ratio=<ratio>`
+    Step(BenchStepArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct BenchStepArgs {
+    /// Scene file (TOML) [default: cases/normal.toml]
+    pub scene: Option<PathBuf>,
+    /// Cells NXxNY (sets domain.cells; wall points follow when the scene leaves ds at h/2)
+    #[arg(long, value_name = "NXxNY", value_parser = bench_step::parse_grid)]
+    pub grid: Option<(usize, usize)>,
+    /// Timed steps
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..))]
+    pub steps: u32,
+    /// Untimed steps before the timed ones
+    #[arg(long, value_name = "N", default_value_t = 3)]
+    pub warmup: u32,
+    /// Worker threads for the solver [default: one per core]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Override a scene value by its dotted path, e.g. --set ib.scheme=stiff (repeatable)
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 #[derive(Debug, Args)]
@@ -284,7 +317,11 @@ pub fn dispatch(cli: Cli) -> Result<u8, CliError> {
             check(&args, &mut out)?;
             Ok(0)
         }
-        Command::Bench { quick } => {
+        Command::Bench {
+            what: Some(BenchCommand::Step(args)),
+            ..
+        } => bench_step::bench_step(&args),
+        Command::Bench { quick, what: None } => {
             bench(quick);
             Ok(0)
         }

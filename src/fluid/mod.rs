@@ -20,6 +20,7 @@ pub use projection::{divergence, max_divergence};
 
 use crate::grid::{BoundaryConditions, Grid, Side, StaggeredVelocity};
 use crate::multigrid::{MgParams, Multigrid, SolveStats};
+use crate::phase_times::{Phase, PhaseTimer};
 use crate::poisson_fft::FftPoisson;
 use component::fill_ghosts;
 use ndarray::{s, Array2, ArrayView2, ArrayViewMut2};
@@ -153,6 +154,8 @@ pub struct FluidSolver {
     mg_uv: Option<[Multigrid; 2]>,
     helmholtz_dt: f64,
     pub steps: usize,
+    /// Off except in `ibvessel bench step`.
+    pub timer: PhaseTimer,
 }
 
 impl FluidSolver {
@@ -203,6 +206,7 @@ impl FluidSolver {
             mg_uv: None,
             helmholtz_dt: 0.0,
             steps: 0,
+            timer: PhaseTimer::default(),
             grid,
             params,
             solver,
@@ -311,15 +315,22 @@ impl FluidSolver {
             helmholtz_converged: true,
             ..StepStats::default()
         };
+        self.timer.begin();
         self.explicit_terms();
+        self.timer.lap(Phase::ExplicitTerms);
         self.predictor_rhs(dt, force);
+        self.timer.lap(Phase::PredictorRhs);
         self.boundary_data_next(dt, bc_next);
+        self.timer.lap(Phase::FluidBoundaryData);
         self.viscous_solve(dt, &mut stats);
+        self.timer.lap(Phase::ViscousSolve);
         self.project(dt, &mut stats);
         self.update_pressure(dt);
         self.shift_history();
         self.steps += 1;
-        if !self.vel.is_finite() {
+        let finite = self.vel.is_finite();
+        self.timer.lap(Phase::PressureUpdate);
+        if !finite {
             return Err(FluidError::NonFinite(self.steps));
         }
         Ok(stats)
@@ -485,6 +496,7 @@ impl FluidSolver {
         projection::add_dirichlet_data(grid, &self.bc, as_slices(&self.phi_b), &mut self.rhs_p);
         let umax = self.star.max_abs().max(1e-30);
         let abs_tol = self.solver.tolerance * umax / grid.h() * rho / dt;
+        self.timer.lap(Phase::Projection);
         if let Some(fft) = self.fft.as_mut() {
             fft.solve(self.rhs_p.view(), self.phi.view_mut());
             stats.pressure_converged = true;
@@ -496,6 +508,7 @@ impl FluidSolver {
             stats.pressure_converged = st.converged;
             stats.rhs_mean_removed = st.rhs_mean_removed;
         }
+        self.timer.lap(Phase::PressureSolve);
         projection::fill_cell_ghosts(
             grid,
             &self.bc,
@@ -529,6 +542,7 @@ impl FluidSolver {
             fill_ghosts(&mut component_view_mut(&mut self.star, comp), &frame);
         }
         std::mem::swap(&mut self.vel, &mut self.star);
+        self.timer.lap(Phase::Projection);
     }
 
     /// p^{n+½} = p^{n−½} + φ − (νΔt/2)∇²φ (the last term with Crank–Nicolson only), and the

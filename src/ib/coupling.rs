@@ -19,6 +19,7 @@ use super::stability::{binding, DtLimit, StabilityContext};
 use super::transfer::{SpreadStrategy, TransferGrid, TransferScratch};
 use crate::fluid::{FluidError, FluidSolver, SolverParams, StepStats};
 use crate::grid::{BoundaryConditions, Side, StaggeredVelocity};
+use crate::phase_times::{Phase, PhaseTimer};
 use std::sync::Arc;
 
 /// Which IB time-stepping scheme [`IbSystem::step`] uses.
@@ -248,6 +249,8 @@ pub struct IbSystem {
     pub steps: usize,
     /// One implicit-bending filter per structure under [`IbScheme::Stiff`] (else empty).
     pub stiff: Vec<super::stiff::StiffWall>,
+    /// Off except in `ibvessel bench step`; the fluid solves time themselves.
+    pub timer: PhaseTimer,
 }
 
 /// Whether the normal faces on each side carry unknowns for the transfer operators: a side
@@ -321,6 +324,7 @@ impl IbSystem {
             half_fluid,
             bc_half,
             steps: 0,
+            timer: PhaseTimer::default(),
         })
     }
 
@@ -356,8 +360,10 @@ impl IbSystem {
     ) -> Result<IbStepStats, IbError> {
         let step = self.steps + 1;
         let mut stats = IbStepStats::default();
+        self.timer.begin();
         self.forces_at_half(fluid, dt)?;
         self.spread_forces(extra_force);
+        self.timer.lap(Phase::Spreading);
         let fluid_step = match self.scheme {
             IbScheme::Midpoint | IbScheme::Stiff => self.midpoint_fluid(fluid, dt, bc_next),
             IbScheme::PaperTwoStep => self.two_step_fluid(fluid, dt, bc_next),
@@ -365,6 +371,7 @@ impl IbSystem {
         (stats.fluid, stats.fluid_solves) =
             fluid_step.map_err(|source| IbError::Fluid { step, source })?;
         self.advance_structures(fluid, dt, step, &mut stats)?;
+        self.timer.lap(Phase::Structures);
         self.steps = step;
         Ok(stats)
     }
@@ -382,10 +389,12 @@ impl IbSystem {
                 coupling_points(&s.tethered, &s.at_now, &s.curve.x),
                 &mut s.u_now,
             );
+            self.timer.lap(Phase::Interpolation);
             s.half_step_forces(dt);
             if let Some(w) = self.stiff.get_mut(i) {
                 w.correct_forces(&s.curve, s.penalty.as_ref(), &s.x_half, &mut s.force, dt)?;
             }
+            self.timer.lap(Phase::IbForces);
         }
         Ok(())
     }
@@ -407,7 +416,9 @@ impl IbSystem {
             &mut self.structures,
             old,
         );
+        self.timer.lap(Phase::Interpolation);
         let stats = fluid.step(dt, Some(&self.force), bc_next)?;
+        self.timer.begin();
         let new = HalfSlot::New;
         interpolate_at_half(
             &self.transfer,
@@ -422,6 +433,7 @@ impl IbSystem {
                 s.u_mid_new[k] = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
             }
         }
+        self.timer.lap(Phase::Interpolation);
         Ok((stats, 1))
     }
 
@@ -442,9 +454,12 @@ impl IbSystem {
         half.set_velocity(&fluid.vel);
         half.set_pressure(&fluid.p);
         half.step(0.5 * dt, Some(&self.force), bc_half)?;
+        self.timer.lap(Phase::HalfStepFluid);
         let new = HalfSlot::New;
         interpolate_at_half(&self.transfer, kernel, &half.vel, &mut self.structures, new);
+        self.timer.lap(Phase::Interpolation);
         let stats = fluid.step(dt, Some(&self.force), bc_next)?;
+        self.timer.begin();
         Ok((stats, 2))
     }
 

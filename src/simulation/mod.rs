@@ -2,6 +2,7 @@
 //! one step) and hands each state to the [`Recorder`] (series rows, snapshots, WSS); the
 //! summary is assembled at the end ([`summary`]).
 
+pub mod bench;
 pub mod recorder;
 pub mod step;
 pub mod summary;

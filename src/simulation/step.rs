@@ -8,6 +8,7 @@ use crate::ib::IbSystem;
 use crate::model::{Effect, InitialCondition, Model, Scenario};
 use crate::open_vessel::OpenDriver;
 use crate::periodic_box::BoxDriver;
+use crate::phase_times::{Phase, PhaseTimer, PhaseTimes};
 use crate::scenario::{PlainFlow, ScenarioDriver};
 
 /// A run's state: the fluid, the immersed structures, the scenario's driver, and the buffers
@@ -25,6 +26,8 @@ pub struct Simulation<'m> {
     /// The Eulerian force at n + ½ (body force and driving), when the scene has one.
     force: Option<StaggeredVelocity>,
     blowup: f64,
+    /// Off except in `ibvessel bench step` ([`Simulation::time_phases`]).
+    timer: PhaseTimer,
 }
 
 impl<'m> Simulation<'m> {
@@ -67,6 +70,7 @@ impl<'m> Simulation<'m> {
             bc_next: model.bc.clone(),
             force,
             blowup: 1e3 * model.velocity_scale().max(1e-12),
+            timer: PhaseTimer::default(),
         })
     }
 
@@ -83,12 +87,50 @@ impl<'m> Simulation<'m> {
     /// Advances the state by one step tⁿ → tⁿ⁺¹.
     pub fn advance(&mut self) -> Result<(), RunError> {
         let (t, dt) = (self.time(), self.model.dt);
+        self.timer.begin();
         self.boundary_values(t + dt);
+        self.timer.lap(Phase::BoundaryValues);
         self.forcing(t, dt);
+        self.timer.lap(Phase::Forcing);
+        // The coupled step's phases are timed by the IB system and the fluid solver.
         self.last_stats = self.coupled_fluid_step(t, dt)?;
+        self.timer.begin();
         self.driver.after_step(&self.fluid, t + dt, dt);
         self.step += 1;
-        self.check_bounded()
+        self.timer.lap(Phase::AfterStep);
+        let bounded = self.check_bounded();
+        self.timer.lap(Phase::Diagnostics);
+        bounded
+    }
+
+    /// Switches phase timing on (or, with `on = false`, off) in the simulation, the IB system
+    /// and the fluid solver; any times so far are dropped.
+    pub fn time_phases(&mut self, on: bool) {
+        let timer = || {
+            if on {
+                PhaseTimer::on()
+            } else {
+                PhaseTimer::default()
+            }
+        };
+        self.timer = timer();
+        self.fluid.timer = timer();
+        if let Some(ib) = self.ib.as_mut() {
+            ib.timer = timer();
+        }
+    }
+
+    /// The phase times of every owner added up (`None` unless timing is on).
+    pub fn phase_times(&self) -> Option<PhaseTimes> {
+        let mut sum = self.timer.times()?.clone();
+        let owners = [
+            self.fluid.timer.times(),
+            self.ib.as_ref().and_then(|ib| ib.timer.times()),
+        ];
+        for times in owners.into_iter().flatten() {
+            sum.add(times);
+        }
+        Some(sum)
     }
 
     /// Boundary values at tⁿ⁺¹: the model's inlets and outlets, then the scenario's.
