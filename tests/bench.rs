@@ -103,6 +103,13 @@ fn bench_step_wall_points_follow_the_grid() {
 }
 
 #[test]
+fn bench_step_help() {
+    let out = ibvessel(&["bench", "step", "--help"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(stdout(&out).contains("--grid <NXxNY>"), "{}", stdout(&out));
+}
+
+#[test]
 fn bench_step_bad_arguments_exit_2() {
     for args in [
         vec!["bench", "step", "--grid", "32"],
