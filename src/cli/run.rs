@@ -25,9 +25,10 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
     }
 
     let out_dir = out_dir(args.out.as_deref(), &model);
+    // A folder that cannot be made (a file, a read-only parent) is bad input: exit 2.
     let folder = RunFolder::create(&out_dir).map_err(|e| {
-        CliError::failed(format!(
-            "cannot create the output folder {}: {e}",
+        CliError::input(format!(
+            "{}: cannot create the output folder (--out or [output].dir): {e}",
             out_dir.display()
         ))
     })?;

@@ -292,6 +292,14 @@ fn time(t: &TimeSpec, p: &mut Problems) {
         );
     }
     if let Some(t_end) = t_end(t) {
+        // A step longer than the run would simulate past its end in one jump (and overflow
+        // the time-step limits into a failed run rather than a refused scene).
+        if t.dt.is_finite() && t.dt > t_end {
+            p.push(
+                "time.dt",
+                format!("time.dt = {} s exceeds the run's length {t_end} s", t.dt),
+            );
+        }
         if t.dt.is_finite() && t.dt > 0.0 && t_end / t.dt > MAX_STEPS {
             p.push(
                 "time.dt",
