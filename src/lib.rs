@@ -21,6 +21,7 @@ pub mod output;
 pub mod periodic_box;
 pub mod plots;
 pub mod poisson_fft;
+pub mod resources;
 pub mod scenario;
 pub mod scene;
 pub mod simulation;

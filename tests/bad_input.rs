@@ -364,3 +364,39 @@ fn bad_command_lines_are_refused() {
     }
     assert!(!dir.join("out").exists());
 }
+
+/// The resource guard: 4096 × 16384 cells (about 32 GB) is refused by `check` and `run` before
+/// anything is allocated, naming the key to change; `--force` lets `check` through.
+#[test]
+fn a_grid_too_large_for_memory_is_refused_before_allocating() {
+    let available_gb = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| {
+            let line = m
+                .lines()
+                .find(|l| l.starts_with("MemAvailable:"))?
+                .to_string();
+            line.split_whitespace().nth(1)?.parse::<f64>().ok()
+        })
+        .map(|kib| kib * 1024.0 / 1e9);
+    let Some(available_gb) = available_gb.filter(|&gb| gb < 31.0) else {
+        eprintln!("no MemAvailable below 31 GB here ({available_gb:?}): guard test skipped");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = "cases/flows/channel.toml";
+    let set = ["--set", "domain.cells=[4096,16384]"];
+    let problem = "domain.cells = [4096, 16384] needs about 31.6 GB of memory";
+    let out = ibvessel(&[&["check", scene][..], &set[..]].concat());
+    assert_refused("check 4096×16384", &out, scene, problem);
+    assert!(stderr(&out).contains("use fewer cells (domain.cells) or pass --force"));
+    let shown = format!("more than the {available_gb:.1} GB available");
+    let shown_below = format!("more than the {:.1} GB available", available_gb - 0.1);
+    let err = stderr(&out);
+    assert!(err.contains(&shown) || err.contains(&shown_below), "{err}");
+    let out_dir = tmp.path().join("big");
+    let args = [&[scene][..], &set[..]].concat();
+    run_refused(project(), &args, &out_dir, scene, problem);
+    let out = ibvessel(&[&["check", scene, "--force"][..], &set[..]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}

@@ -10,6 +10,7 @@ use crate::scene::load_scene;
 pub fn check(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let loaded = load_scene(&args.scene, &args.set).map_err(CliError::input)?;
     let model = Model::from_scene(&loaded).map_err(CliError::input)?;
+    crate::resources::guard(&model, args.force).map_err(CliError::input)?;
     out.write_all(describe_model(&model).as_bytes())
         .map_err(CliError::failed)?;
     Ok(())

@@ -86,6 +86,9 @@ pub struct RunArgs {
     /// No progress bar or summary lines
     #[arg(long, short)]
     pub quiet: bool,
+    /// Run even when the grid looks too large for the available memory
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Debug, Args)]
@@ -149,6 +152,9 @@ pub struct CheckArgs {
     /// Override a scene value by its dotted path, e.g. --set fluid.viscosity=0.25 (repeatable)
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Accept a grid that looks too large for the available memory
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Debug, Subcommand)]
