@@ -16,6 +16,7 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
     }
     .map_err(CliError::input)?;
     let model = Model::from_scene(&loaded).map_err(CliError::input)?;
+    crate::resources::guard(&model, args.force).map_err(CliError::input)?;
 
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new()
@@ -25,9 +26,10 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
     }
 
     let out_dir = out_dir(args.out.as_deref(), &model);
+    // A folder that cannot be made (a file, a read-only parent) is bad input: exit 2.
     let folder = RunFolder::create(&out_dir).map_err(|e| {
-        CliError::failed(format!(
-            "cannot create the output folder {}: {e}",
+        CliError::input(format!(
+            "{}: cannot create the output folder (--out or [output].dir): {e}",
             out_dir.display()
         ))
     })?;
