@@ -37,7 +37,7 @@ impl FinishedRun {
         for p in [&series_path, &summary_path] {
             if !p.is_file() {
                 return Err(CompareError::new(format!(
-                    "{}: missing (a finished run folder holds series.csv and summary.json; a run that stopped early has no summary.json)",
+                    "{}: missing (a finished run folder holds series.csv and summary.json; a run that was interrupted has no summary.json)",
                     p.display()
                 )));
             }
@@ -56,6 +56,12 @@ impl FinishedRun {
         if !summary.is_object() {
             return Err(CompareError::new(format!(
                 "{}: expected a JSON object (a run summary)",
+                summary_path.display()
+            )));
+        }
+        if let Some(why) = stopped_unstable(&summary) {
+            return Err(CompareError::new(format!(
+                "{}: the run stopped unstable ({why}): it has no figures to compare",
                 summary_path.display()
             )));
         }
@@ -106,6 +112,26 @@ impl FinishedRun {
     fn number(&self, key: &str) -> Option<f64> {
         self.summary.get(key).and_then(Value::as_f64)
     }
+}
+
+/// `guard at step N (t = … s)` when the summary says the run stopped unstable.
+fn stopped_unstable(summary: &Value) -> Option<String> {
+    if summary.get("status").and_then(Value::as_str) != Some("unstable") {
+        return None;
+    }
+    let failure = summary.get("failure");
+    let field = |k: &str| {
+        failure
+            .and_then(|f| f.get(k))
+            .cloned()
+            .unwrap_or(Value::Null)
+    };
+    Some(format!(
+        "guard {} at step {} (t = {} s)",
+        field("guard"),
+        field("step"),
+        field("t")
+    ))
 }
 
 /// `[time].period` of a resolved scene file (1 s, the schema default, when `[time]` has none).

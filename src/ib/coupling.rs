@@ -80,6 +80,8 @@ pub struct IbStepStats {
     pub max_point_speed: f64,
     /// Largest |Y − X| over all massive points after the step (cm).
     pub max_penalty_separation: f64,
+    /// Where it is attained: (structure index, point index); `None` without massive points.
+    pub max_penalty_separation_at: Option<(usize, usize)>,
 }
 
 /// One Lagrangian structure: its curve (holding Xⁿ in `curve.x`), its forces and penalty mass,
@@ -472,9 +474,12 @@ impl IbSystem {
                     Some(_) => super::stiff::advance_penalty(p, &s.x_half, dt),
                     None => p.advance(&s.x_half, dt),
                 }
-                stats.max_penalty_separation = stats
-                    .max_penalty_separation
-                    .max(p.max_separation(&s.curve.x));
+                let (sep, k) = p.max_separation_at(&s.curve.x);
+                let worst = stats.max_penalty_separation;
+                if stats.max_penalty_separation_at.is_none() || sep.is_nan() || sep > worst {
+                    stats.max_penalty_separation = sep;
+                    stats.max_penalty_separation_at = Some((i, k));
+                }
             }
             std::mem::swap(&mut s.u_prev, &mut s.u_now);
             s.has_prev = true;

@@ -138,7 +138,7 @@ impl Model {
         let steps = ((t_end / dt) - 1e-9).ceil().max(1.0) as usize;
         let structures = crate::structures::build(scene, &grid)
             .map_err(|(key, message)| resolve_error(origin, &key, message))?;
-        let ib = IbParams::from_scene(scene);
+        let ib = IbParams::from_scene(scene, grid.h());
         effects.extend(structures::structure_effects(
             scene.fluid.density,
             &ib,

@@ -75,15 +75,22 @@ pub struct IbParams {
     pub scheme: IbScheme,
     /// The penalty stiffness K of massive points (dyn/cm³).
     pub penalty_stiffness: f64,
+    /// The penalty-stretch guard's bound on |Y − X| (cm): `[ib] max_stretch` · h.
+    pub max_stretch: f64,
 }
 
 impl IbParams {
-    pub fn from_scene(scene: &Scene) -> Self {
+    /// `h`: the grid spacing the stretch bound scales with.
+    pub fn from_scene(scene: &Scene, h: f64) -> Self {
         let spec = scene.ib.clone().unwrap_or_default();
         IbParams {
             kernel: spec.kernel,
             scheme: spec.scheme.into(),
             penalty_stiffness: penalty_stiffness(scene),
+            max_stretch: spec
+                .max_stretch
+                .unwrap_or(crate::scene::schema::DEFAULT_MAX_STRETCH)
+                * h,
         }
     }
 }

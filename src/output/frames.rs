@@ -41,6 +41,11 @@ impl Frames {
         self.fields.any() && self.clock.due(t, last)
     }
 
+    /// Whether the scene asks for frames at all.
+    pub fn wants_any(&self) -> bool {
+        self.fields.any()
+    }
+
     /// Whether the frames need the Eulerian force (compute nothing nobody asked for).
     pub fn wants_force(&self) -> bool {
         self.fields.wants("force")

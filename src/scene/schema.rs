@@ -95,7 +95,16 @@ pub struct IbSpec {
     /// (docs/model.md A5), which keeps K·dt² far below the fluid-side limit.
     #[serde(default)]
     pub penalty_stiffness: Option<f64>,
+    /// The penalty-stretch guard: the run stops when a massive point's |Y − X| exceeds this
+    /// fraction of h (default [`DEFAULT_MAX_STRETCH`]).
+    #[serde(default)]
+    pub max_stretch: Option<f64>,
 }
+
+/// Default `[ib] max_stretch`: a wall one grid cell away from its mass has come apart. Not the
+/// 0.1 h of issue 14: the shipped default scene reaches between 0.1 h and 0.15 h in its
+/// first cycle and runs stably (docs/scenes.md).
+pub const DEFAULT_MAX_STRETCH: f64 = 1.0;
 
 fn default_kernel() -> crate::ib::kernels::KernelKind {
     crate::ib::kernels::KernelKind::Peskin4
@@ -107,6 +116,7 @@ impl Default for IbSpec {
             kernel: default_kernel(),
             scheme: IbSchemeSpec::default(),
             penalty_stiffness: None,
+            max_stretch: None,
         }
     }
 }

@@ -94,14 +94,21 @@ pub fn validate(scene: &Scene) -> Vec<Problem> {
     p.0
 }
 
+/// `[ib]`: a positive penalty stiffness and stretch bound.
+fn ib_section(scene: &Scene, p: &mut Problems) {
+    let Some(ib) = &scene.ib else { return };
+    if let Some(k) = ib.penalty_stiffness {
+        p.positive("ib.penalty_stiffness", k, "in dyn/cm³");
+    }
+    if let Some(f) = ib.max_stretch {
+        p.positive("ib.max_stretch", f, "as a fraction of h");
+    }
+}
+
 /// The immersed-boundary sections: coefficients ≥ 0, lengths > 0, a vessel that fits its
 /// domain (periodic along y, the domain the geometry assumes).
 fn immersed(scene: &Scene, p: &mut Problems) {
-    if let Some(ib) = &scene.ib {
-        if let Some(k) = ib.penalty_stiffness {
-            p.positive("ib.penalty_stiffness", k, "in dyn/cm³");
-        }
-    }
+    ib_section(scene, p);
     for (k, s) in scene.structures.iter().enumerate() {
         let key = |f: &str| format!("structures.{k}.{f}");
         if s.name.trim().is_empty() {

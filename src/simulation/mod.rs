@@ -2,11 +2,13 @@
 //! one step) and hands each state to the [`Recorder`] (series rows, snapshots, WSS); the
 //! summary is assembled at the end ([`summary`]).
 
+pub mod failure;
 pub mod recorder;
 pub mod step;
 pub mod summary;
 pub mod wall_shear;
 
+pub use failure::Failure;
 pub use recorder::Recorder;
 pub use step::Simulation;
 
@@ -49,8 +51,9 @@ pub struct RunReport {
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
+    /// A guard fired (boxed: the error stays small on the happy path).
     #[error("run became unstable: {0}")]
-    Unstable(String),
+    Unstable(Box<Failure>),
     #[error("{0}")]
     Io(#[from] std::io::Error),
     #[error("{0}")]
@@ -74,8 +77,7 @@ pub fn run(
     let mut warned = false;
     while sim.step < model.steps {
         if let Err(e) = sim.advance() {
-            recorder.flush()?;
-            return Err(e);
+            return Err(stopped(&mut sim, &mut recorder, &folder, started, e));
         }
         recorder.record(&mut sim)?;
         if !warned && recorder.unconverged.first_step.is_some() {
@@ -87,16 +89,53 @@ pub fn run(
     progress.finish();
     let wall_shear = recorder.finish(&mut sim)?;
     let wall = started.elapsed().as_secs_f64();
-    let summary = summary::build(model, &sim, &recorder, wall, wall_shear);
-    crate::output::write_atomic(
-        &folder.summary(),
-        serde_json::to_string_pretty(&summary)
-            .unwrap_or_default()
-            .as_bytes(),
-    )?;
+    let summary = summary::build(model, &sim, &recorder, wall, wall_shear, None);
+    write_summary(&folder, &summary)?;
     Ok(RunReport {
         steps: model.steps,
         wall_seconds: wall,
         summary,
     })
+}
+
+/// A run stopped by `e`: when a guard fired, the last good frame and a summary saying why;
+/// returns the error the run ends with.
+fn stopped(
+    sim: &mut Simulation,
+    recorder: &mut Recorder,
+    folder: &crate::output::RunFolder,
+    started: Instant,
+    e: RunError,
+) -> RunError {
+    let RunError::Unstable(failure) = &e else {
+        return recorder.flush().err().map_or(e, RunError::Io);
+    };
+    let written = recorder
+        .failure_frame(sim, failure.t)
+        .and_then(|frame| recorder.flush().map(|()| frame));
+    let frame = match written {
+        Ok(frame) => frame,
+        Err(io) => return io.into(),
+    };
+    let wall = started.elapsed().as_secs_f64();
+    let mut summary = summary::build(sim.model, sim, recorder, wall, None, Some(failure));
+    if let Some(obj) = summary.as_object_mut() {
+        obj.insert("last_frame".into(), frame);
+    }
+    match write_summary(folder, &summary) {
+        Ok(()) => e,
+        Err(io) => io.into(),
+    }
+}
+
+fn write_summary(
+    folder: &crate::output::RunFolder,
+    summary: &serde_json::Value,
+) -> std::io::Result<()> {
+    crate::output::write_atomic(
+        &folder.summary(),
+        serde_json::to_string_pretty(summary)
+            .unwrap_or_default()
+            .as_bytes(),
+    )
 }

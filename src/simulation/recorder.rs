@@ -40,6 +40,8 @@ pub struct Recorder {
     pub max_divergence: f64,
     pub last_error: Option<f64>,
     pub unconverged: UnconvergedSolves,
+    /// The time of the last frame written.
+    last_frame: Option<f64>,
 }
 
 impl Recorder {
@@ -78,6 +80,7 @@ impl Recorder {
             max_divergence: 0.0,
             last_error: None,
             unconverged: UnconvergedSolves::default(),
+            last_frame: None,
         })
     }
 
@@ -114,6 +117,7 @@ impl Recorder {
             forces: &forces,
         };
         self.frames.write_fields(t, &sim.model.grid, &view)?;
+        self.last_frame = Some(t);
         if let Some(ib) = &sim.ib {
             let extra = self.wss.as_mut().map(|w| {
                 w.evaluate(sim.step, &mut sim.fluid, ib);
@@ -183,6 +187,39 @@ impl Recorder {
         }
     }
 
+    /// After a guard fired at time `t`: a frame of the state as the guard left it when it is
+    /// finite (no wall shear: a wall may be outside the domain); returns the summary's
+    /// `last_frame` object (which frame is the last and why).
+    pub fn failure_frame(
+        &mut self,
+        sim: &mut Simulation,
+        t: f64,
+    ) -> std::io::Result<serde_json::Value> {
+        let finite = state_is_finite(sim);
+        if finite && self.frames.wants_any() {
+            sim.fluid.fill_velocity_ghosts();
+            let forces: Vec<&StaggeredVelocity> = sim.eulerian_forcing().into_iter().collect();
+            let view = FluidView {
+                u: &sim.fluid.vel.u,
+                v: &sim.fluid.vel.v,
+                p: &sim.fluid.p,
+                forces: &forces,
+            };
+            self.frames.write_fields(t, &sim.model.grid, &view)?;
+            if let Some(ib) = &sim.ib {
+                self.frames.write_walls(t, ib, &[])?;
+            }
+            self.last_frame = Some(t);
+            return Ok(serde_json::json!({ "t": t, "state": "the state the guard fired on" }));
+        }
+        let why = if finite {
+            "the scene writes no frames"
+        } else {
+            "the state the guard fired on is not finite: the last frame written is kept"
+        };
+        Ok(serde_json::json!({ "t": self.last_frame, "state": why }))
+    }
+
     /// Flushes `series.csv` (also when the run stops early).
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.series.flush()
@@ -197,6 +234,21 @@ impl Recorder {
             _ => Ok(None),
         }
     }
+}
+
+/// Whether velocity, pressure and every curve point are finite.
+fn state_is_finite(sim: &Simulation) -> bool {
+    let fluid = &sim.fluid;
+    let fields = [&fluid.vel.u, &fluid.vel.v, &fluid.p];
+    let curves_finite = sim.ib.as_ref().is_none_or(|ib| {
+        ib.structures.iter().all(|s| {
+            s.curve
+                .x
+                .iter()
+                .all(|x| x[0].is_finite() && x[1].is_finite())
+        })
+    });
+    fields.iter().all(|a| a.iter().all(|x| x.is_finite())) && curves_finite
 }
 
 fn exact_error(fluid: &FluidSolver, e: &ExactSolution, t: f64) -> f64 {

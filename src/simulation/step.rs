@@ -1,5 +1,6 @@
 //! One step of a run as named phases, and the state it advances.
 
+use super::failure::{self, guard, Failure, WallPoint};
 use super::RunError;
 use crate::analysis::exact::sample_velocity;
 use crate::fluid::{FluidSolver, StepStats};
@@ -25,6 +26,8 @@ pub struct Simulation<'m> {
     /// The Eulerian force at n + ½ (body force and driving), when the scene has one.
     force: Option<StaggeredVelocity>,
     blowup: f64,
+    /// The last step's largest |Y − X| (cm) and where: (structure, point).
+    stretch: Option<(f64, usize, usize)>,
 }
 
 impl<'m> Simulation<'m> {
@@ -67,6 +70,7 @@ impl<'m> Simulation<'m> {
             bc_next: model.bc.clone(),
             force,
             blowup: 1e3 * model.velocity_scale().max(1e-12),
+            stretch: None,
         })
     }
 
@@ -113,40 +117,116 @@ impl<'m> Simulation<'m> {
     /// The fluid step, coupled to the immersed structures when there are any.
     fn coupled_fluid_step(&mut self, t: f64, dt: f64) -> Result<StepStats, RunError> {
         let force = self.force.as_ref();
-        let stepped = match self.ib.as_mut() {
-            Some(ib) => ib
-                .step(&mut self.fluid, dt, &self.bc_next, force)
-                .map(|s| s.fluid)
-                .map_err(|e| e.to_string()),
-            None => self
-                .fluid
-                .step(dt, force, &self.bc_next)
-                .map_err(|e| e.to_string()),
+        let (guard, at, e) = match self.ib.as_mut() {
+            Some(ib) => match ib.step(&mut self.fluid, dt, &self.bc_next, force) {
+                Ok(s) => {
+                    self.stretch = s
+                        .max_penalty_separation_at
+                        .map(|(i, k)| (s.max_penalty_separation, i, k));
+                    return Ok(s.fluid);
+                }
+                Err(e) => {
+                    let (guard, at) =
+                        failure::from_ib_error(&e, |name, k| point_position(ib, name, k));
+                    (guard, at, e.to_string())
+                }
+            },
+            None => match self.fluid.step(dt, force, &self.bc_next) {
+                Ok(s) => return Ok(s),
+                Err(e @ crate::fluid::FluidError::NonFinite(_)) => {
+                    (guard::NON_FINITE, None, e.to_string())
+                }
+                Err(e) => (guard::FLUID_SOLVE, None, e.to_string()),
+            },
         };
-        stepped.map_err(|e| {
-            RunError::Unstable(format!(
-                "{e} (t = {:.6} s){}",
-                t + dt,
-                limit_hint(self.model)
-            ))
-        })
+        let message = format!("{e} (t = {:.6} s){}", t + dt, limit_hint(self.model));
+        let mut f = Failure::new(self.model, guard, self.step + 1, message);
+        f.at = at;
+        Err(RunError::Unstable(Box::new(f)))
     }
 
-    /// The blow-up guard: a finite velocity within 1000× the scene's velocity scale.
+    /// The guards run after every step, cheapest first; each names what it found.
     fn check_bounded(&self) -> Result<(), RunError> {
         let umax = self.fluid.vel.max_abs();
-        if umax.is_finite() && umax <= self.blowup {
-            return Ok(());
+        let failed = self
+            .velocity_guard(umax)
+            .or_else(|| self.cfl_guard(umax))
+            .or_else(|| self.stretch_guard());
+        match failed {
+            None => Ok(()),
+            Some(f) => Err(RunError::Unstable(Box::new(f))),
         }
-        Err(RunError::Unstable(format!(
+    }
+
+    /// Non-finite velocity, or one over 1000× the scene's velocity scale (blow-up).
+    fn velocity_guard(&self, umax: f64) -> Option<Failure> {
+        if umax.is_finite() && umax <= self.blowup {
+            return None;
+        }
+        let message = format!(
             "max |u| = {umax:.3e} cm/s at t = {:.6} s (step {}), over 1000× the scene's velocity scale {:.3e} cm/s; dt = {:.3e} s{}",
             self.time(),
             self.step,
             self.blowup / 1e3,
             self.model.dt,
             limit_hint(self.model)
-        )))
+        );
+        let guard = if umax.is_finite() {
+            guard::BLOW_UP
+        } else {
+            guard::NON_FINITE
+        };
+        Some(Failure::new(self.model, guard, self.step, message))
     }
+
+    /// The CFL number max|u|·dt/h must stay ≤ 1.
+    fn cfl_guard(&self, umax: f64) -> Option<Failure> {
+        let (dt, h) = (self.model.dt, self.model.grid.h());
+        let cfl = umax * dt / h;
+        (cfl > 1.0).then(|| {
+            let message = format!(
+                "CFL number max|u|·dt/h = {cfl:.3} > 1 at t = {:.6} s (step {}): max |u| = {umax:.3e} cm/s, dt = {dt:.3e} s, h = {h:.3e} cm{}",
+                self.time(),
+                self.step,
+                limit_hint(self.model)
+            );
+            Failure::new(self.model, guard::CFL, self.step, message)
+        })
+    }
+
+    /// The penalty stretch: a massive point's |Y − X| above `[ib] max_stretch` · h.
+    fn stretch_guard(&self) -> Option<Failure> {
+        let (sep, i, k) = self.stretch?;
+        let bound = self.model.ib.max_stretch;
+        if sep <= bound {
+            return None;
+        }
+        let ib = self.ib.as_ref()?;
+        let curve = &ib.structures[i].curve;
+        let message = format!(
+            "structure \"{}\" point {k}: penalty stretch |Y − X| = {sep:.3e} cm above [ib] max_stretch · h = {bound:.3e} cm at t = {:.6} s (step {}); dt = {:.3e} s{}",
+            curve.name,
+            self.time(),
+            self.step,
+            self.model.dt,
+            limit_hint(self.model)
+        );
+        let at = WallPoint {
+            structure: curve.name.clone(),
+            point: k,
+            position: curve.x[k],
+        };
+        Some(Failure::new(self.model, guard::PENALTY_STRETCH, self.step, message).at(at))
+    }
+}
+
+/// The current position of point `k` of the structure called `name` (NaN when unknown).
+fn point_position(ib: &IbSystem, name: &str, k: usize) -> [f64; 2] {
+    ib.structures
+        .iter()
+        .find(|s| s.curve.name == name)
+        .and_then(|s| s.curve.x.get(k).copied())
+        .unwrap_or([f64::NAN; 2])
 }
 
 /// The immersed-boundary system of the model's curves, if it has any.

@@ -1,17 +1,20 @@
 //! The run's `summary.json`: what was run, what it cost, the solver statistics, and the
 //! last-cycle figures of vessel scenes.
 
+use super::failure::{self, Failure};
 use super::recorder::{Recorder, UnconvergedSolves};
 use super::step::Simulation;
 use crate::model::Model;
 
-/// The summary object (`summary.json`, keys in docs/outputs.md).
+/// The summary object (`summary.json`, keys in docs/outputs.md); `failure`: the guard that
+/// stopped the run (the figures are then those of the steps done).
 pub fn build(
     model: &Model,
     sim: &Simulation,
     recorder: &Recorder,
     wall: f64,
     wall_shear: Option<serde_json::Value>,
+    failure: Option<&Failure>,
 ) -> serde_json::Value {
     let binding = model.binding_dt_limit();
     let mut summary = serde_json::json!({
@@ -67,6 +70,12 @@ pub fn build(
     if let Some(w) = wall_shear {
         let obj = summary.as_object_mut().expect("summary is an object");
         obj.insert("wall_shear_stress".into(), w);
+    }
+    if let (Some(obj), serde_json::Value::Object(part)) = (
+        summary.as_object_mut(),
+        failure::summary_part(model, failure),
+    ) {
+        obj.extend(part);
     }
     summary
 }

@@ -260,10 +260,16 @@ pub(super) fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
     finish(&dir.join("sweep.csv"), &manifest.keys, &rows, quiet)
 }
 
+/// Whether a summary says its run stopped at a guard (`"status": "unstable"`).
+fn is_unstable(summary: &serde_json::Value) -> bool {
+    summary.get("status").and_then(serde_json::Value::as_str) == Some("unstable")
+}
+
 /// The outcome of one task from what it left in its folder.
 fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
     if let Ok(text) = std::fs::read_to_string(crate::output::RunFolder::new(run).summary()) {
         return match serde_json::from_str(&text) {
+            Ok(summary) if is_unstable(&summary) => (Status::Unstable, None),
             Ok(summary) => (Status::Ok, Some(summary)),
             Err(_) => (Status::Failed, None),
         };

@@ -565,7 +565,15 @@ mod tests {
 
     #[test]
     fn unstable_marker_matches_the_run_error() {
-        let e = RunError::Unstable("x".into()).to_string();
+        let failure = crate::simulation::Failure {
+            guard: "cfl",
+            message: "x".into(),
+            step: 1,
+            t: 0.1,
+            dt: 0.1,
+            at: None,
+        };
+        let e = RunError::Unstable(Box::new(failure)).to_string();
         assert!(e.starts_with(UNSTABLE_MARKER), "{e}");
     }
 

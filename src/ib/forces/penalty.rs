@@ -87,16 +87,28 @@ impl PenaltyMass {
 
     /// Largest `|Y − X|` (cm): should stay ≪ h.
     pub fn max_separation(&self, x: &[[f64; 2]]) -> f64 {
+        self.max_separation_at(x).0
+    }
+
+    /// Largest `|Y − X|` (cm) and the point attaining it (0 when no point has mass).
+    pub fn max_separation_at(&self, x: &[[f64; 2]]) -> (f64, usize) {
         self.y_eval
             .iter()
             .zip(x)
             .zip(&self.mass)
-            .filter(|(_, &m)| m > 0.0)
-            .map(|((y, p), _)| (y[0] - p[0]).hypot(y[1] - p[1]))
+            .enumerate()
+            .filter(|(_, (_, &m))| m > 0.0)
+            .map(|(k, ((y, p), _))| (k, (y[0] - p[0]).hypot(y[1] - p[1])))
             // NaN must propagate (f64::max would drop it): a blown-up wall has to show.
             .fold(
-                0.0,
-                |acc: f64, d| if d.is_nan() || d > acc { d } else { acc },
+                (0.0, 0),
+                |acc: (f64, usize), (k, d)| {
+                    if d.is_nan() || d > acc.0 {
+                        (d, k)
+                    } else {
+                        acc
+                    }
+                },
             )
     }
 }
