@@ -286,3 +286,22 @@ fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unstable_summary_is_collected_as_unstable() {
+        let dir = tempfile::tempdir().unwrap();
+        let summary = crate::output::RunFolder::new(dir.path()).summary();
+        std::fs::write(
+            &summary,
+            r#"{"status": "unstable", "failure": {"guard": "cfl"}}"#,
+        )
+        .unwrap();
+        assert!(collected(dir.path()).0 == Status::Unstable);
+        std::fs::write(&summary, r#"{"status": "ok", "steps": 3}"#).unwrap();
+        assert!(collected(dir.path()).0 == Status::Ok);
+    }
+}
