@@ -260,10 +260,16 @@ pub(super) fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
     finish(&dir.join("sweep.csv"), &manifest.keys, &rows, quiet)
 }
 
+/// Whether a summary says its run stopped at a guard (`"status": "unstable"`).
+fn is_unstable(summary: &serde_json::Value) -> bool {
+    summary.get("status").and_then(serde_json::Value::as_str) == Some("unstable")
+}
+
 /// The outcome of one task from what it left in its folder.
 fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
     if let Ok(text) = std::fs::read_to_string(crate::output::RunFolder::new(run).summary()) {
         return match serde_json::from_str(&text) {
+            Ok(summary) if is_unstable(&summary) => (Status::Unstable, None),
             Ok(summary) => (Status::Ok, Some(summary)),
             Err(_) => (Status::Failed, None),
         };
@@ -278,5 +284,24 @@ fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
                 (Status::Failed, None)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unstable_summary_is_collected_as_unstable() {
+        let dir = tempfile::tempdir().unwrap();
+        let summary = crate::output::RunFolder::new(dir.path()).summary();
+        std::fs::write(
+            &summary,
+            r#"{"status": "unstable", "failure": {"guard": "cfl"}}"#,
+        )
+        .unwrap();
+        assert!(collected(dir.path()).0 == Status::Unstable);
+        std::fs::write(&summary, r#"{"status": "ok", "steps": 3}"#).unwrap();
+        assert!(collected(dir.path()).0 == Status::Ok);
     }
 }
