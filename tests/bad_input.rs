@@ -74,6 +74,7 @@ const SCENES: &[(&str, &str)] = &[
     ("zero_series_every", "output.series_every = 0"),
     // The domain and what lies in it.
     ("zero_cells", "domain.cells.0 = 0"),
+    ("centerline_folds", "the inner wall would fold"),
     ("non_square_cells", "expected square cells"),
     (
         "inverted_domain",
