@@ -85,7 +85,8 @@ fn bench_step_prints_the_phases_and_the_last_line() {
         (sum - total).abs() <= rounding,
         "rows {sum} vs total {total}\n{text}"
     );
-    assert!((total - ms).abs() <= 0.0005, "{text}");
+    // The same number printed to 3 and to 4 decimals: they differ by at most 0.0005 + 0.00005.
+    assert!((total - ms).abs() <= 0.00055 + 1e-12, "{text}");
 }
 
 #[test]

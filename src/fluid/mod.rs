@@ -322,9 +322,9 @@ impl FluidSolver {
         self.timer.lap(Phase::PredictorRhs);
         self.boundary_data_next(dt, bc_next);
         self.timer.lap(Phase::FluidBoundaryData);
-        self.viscous_solve(dt, &mut stats);
+        let umax_n = self.viscous_solve(dt, &mut stats);
         self.timer.lap(Phase::ViscousSolve);
-        self.project(dt, &mut stats);
+        self.project(dt, umax_n, &mut stats);
         self.update_pressure(dt);
         self.shift_history();
         self.steps += 1;
@@ -419,7 +419,8 @@ impl FluidSolver {
     }
 
     /// The predictor u*: the Crank–Nicolson Helmholtz solves, or the explicit update.
-    fn viscous_solve(&mut self, dt: f64, stats: &mut StepStats) {
+    /// Returns max |uⁿ|.
+    fn viscous_solve(&mut self, dt: f64, stats: &mut StepStats) -> f64 {
         let cn_visc = self.has_viscosity(ViscousTreatment::CrankNicolson);
         let umax = self.vel.max_abs().max(1e-30);
         self.star.u.assign(&self.vel.u);
@@ -454,14 +455,6 @@ impl FluidSolver {
                 };
                 stats.helmholtz_cycles[comp] = solve.cycles;
                 stats.helmholtz_residual[comp] = solve.residual;
-                // The stopping test is relative to |uⁿ|, unreachable from rest (|uⁿ| = 0):
-                // judge convergence against the larger of |uⁿ| and |u*| instead.
-                let scale = umax.max(
-                    component_view(&self.star, comp)
-                        .iter()
-                        .fold(0.0, |m, x| m.max(x.abs())),
-                );
-                stats.helmholtz_converged &= solve.residual <= self.solver.tolerance * scale;
             } else {
                 let mut star = component_view_mut(&mut self.star, comp);
                 let rhs = component_view(&self.rhs, comp);
@@ -476,11 +469,12 @@ impl FluidSolver {
             }
             fill_ghosts(&mut component_view_mut(&mut self.star, comp), &frame);
         }
+        umax
     }
 
     /// Projection: −∇²φ = −(ρ/Δt)∇·u*, with φ = p_b^{n+½} − p_b^{n−½} at outlets, and the
     /// correction of the free faces u = u* − (Δt/ρ)∇φ.
-    fn project(&mut self, dt: f64, stats: &mut StepStats) {
+    fn project(&mut self, dt: f64, umax_n: f64, stats: &mut StepStats) {
         let rho = self.params.density;
         let grid = &self.grid;
         for k in 0..4 {
@@ -496,6 +490,11 @@ impl FluidSolver {
         projection::add_dirichlet_data(grid, &self.bc, as_slices(&self.phi_b), &mut self.rhs_p);
         let umax = self.star.max_abs().max(1e-30);
         let abs_tol = self.solver.tolerance * umax / grid.h() * rho / dt;
+        // The Helmholtz stopping test is relative to |uⁿ|, unreachable from rest (|uⁿ| = 0):
+        // judge its convergence against the larger of |uⁿ| and |u*| (no extra pass: both maxima
+        // are at hand).
+        let scale = self.solver.tolerance * umax.max(umax_n);
+        stats.helmholtz_converged = stats.helmholtz_residual.iter().all(|r| *r <= scale);
         self.timer.lap(Phase::Projection);
         if let Some(fft) = self.fft.as_mut() {
             fft.solve(self.rhs_p.view(), self.phi.view_mut());
