@@ -3,30 +3,12 @@
 //! limits that remain (`stiff_dt_limits`, ½× bounded and 2× caught), and a pressurised ring
 //! whose load-bearing radius the scheme must not change.
 
-use ibvessel::fluid::{ConvectionScheme, FluidParams, FluidSolver, SolverParams, ViscousTreatment};
-use ibvessel::grid::{BoundaryConditions, Grid};
+use ibvessel::fluid::SolverParams;
 use ibvessel::ib::stiff::stiff_dt_limits;
 use ibvessel::ib::{
     Curve, IbScheme, IbSystem, KernelKind, SegmentCoefficients, StabilityContext, Structure,
 };
-
-fn periodic_box(n: usize, l: f64, rho: f64, mu: f64) -> (FluidSolver, BoundaryConditions) {
-    let grid = Grid::new([0.0, l], [0.0, l], [n, n], [true, true]);
-    let bc = BoundaryConditions::periodic(n, n);
-    let params = FluidParams {
-        density: rho,
-        viscosity: mu,
-        convection: Some(ConvectionScheme::Centered),
-        viscous: ViscousTreatment::CrankNicolson,
-    };
-    let solver = SolverParams {
-        tolerance: 1e-10,
-        max_cycles: 40,
-        ..SolverParams::default()
-    };
-    let fluid = FluidSolver::new(grid, bc.clone(), params, solver).expect("fluid");
-    (fluid, bc)
-}
+use ibvessel::validate::ib::{max_deviation, periodic_box, run_steps};
 
 /// How a perturbed-circle run ended.
 #[derive(Debug)]
@@ -80,24 +62,9 @@ fn circle_run(
         roughness: 0.0,
         x: Vec::new(),
     };
-    for _ in 0..steps {
-        match ib.step(&mut fluid, dt, &bc, None) {
-            Ok(_) => out.steps += 1,
-            Err(e) => {
-                out.error = Some(e.to_string());
-                break;
-            }
-        }
-    }
+    (out.steps, out.error) = run_steps(&mut ib, &mut fluid, dt, &bc, steps);
     let s = &ib.structures[0];
-    let dev = s
-        .curve
-        .x
-        .iter()
-        .zip(&s.curve.z)
-        .map(|(x, z)| (x[0] - z[0]).hypot(x[1] - z[1]))
-        .fold(0.0, |a: f64, d| if d.is_nan() || d > a { d } else { a });
-    out.growth = dev / eps;
+    out.growth = max_deviation(&s.curve) / eps;
     out.roughness = roughness(&s.curve.x) / rough0;
     out.x = s.curve.x.clone();
     out

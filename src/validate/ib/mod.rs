@@ -32,13 +32,35 @@ pub(crate) fn solver_params() -> SolverParams {
     }
 }
 
+/// Advances `ib` and `fluid` by up to `steps` steps; the steps taken and the error that
+/// stopped them, if any.
+pub fn run_steps(
+    ib: &mut IbSystem,
+    fluid: &mut FluidSolver,
+    dt: f64,
+    bc: &BoundaryConditions,
+    steps: usize,
+) -> (usize, Option<String>) {
+    for taken in 0..steps {
+        if let Err(e) = ib.step(fluid, dt, bc, None) {
+            return (taken, Some(e.to_string()));
+        }
+    }
+    (steps, None)
+}
+
+/// The largest |X − Z| of a curve (cm); NaN if any point is not finite.
+pub fn max_deviation(curve: &Curve) -> f64 {
+    curve
+        .x
+        .iter()
+        .zip(&curve.z)
+        .map(|(x, z)| (x[0] - z[0]).hypot(x[1] - z[1]))
+        .fold(0.0, |a: f64, d| if d.is_nan() || d > a { d } else { a })
+}
+
 /// A periodic box `[0, l]²` of `n²` cells and its fluid.
-pub(crate) fn periodic_box(
-    n: usize,
-    l: f64,
-    rho: f64,
-    mu: f64,
-) -> (FluidSolver, BoundaryConditions) {
+pub fn periodic_box(n: usize, l: f64, rho: f64, mu: f64) -> (FluidSolver, BoundaryConditions) {
     let grid = Grid::new([0.0, l], [0.0, l], [n, n], [true, true]);
     let bc = BoundaryConditions::periodic(n, n);
     let params = FluidParams {

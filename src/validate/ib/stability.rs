@@ -84,25 +84,8 @@ pub fn stability_run(
     };
     let dt = factor * limit.dt;
     let mut ib = system(vec![structure], kind, IbScheme::Midpoint, &fluid);
-    let mut steps_run = 0;
-    let mut error = None;
-    for _ in 0..max_steps {
-        match ib.step(&mut fluid, dt, &bc, None) {
-            Ok(_) => steps_run += 1,
-            Err(e) => {
-                error = Some(e.to_string());
-                break;
-            }
-        }
-    }
-    let s = &ib.structures[0];
-    let dev = s
-        .curve
-        .x
-        .iter()
-        .zip(&s.curve.z)
-        .map(|(x, z)| (x[0] - z[0]).hypot(x[1] - z[1]))
-        .fold(0.0, |a: f64, d| if d.is_nan() || d > a { d } else { a });
+    let (steps_run, error) = run_steps(&mut ib, &mut fluid, dt, &bc, max_steps);
+    let dev = max_deviation(&ib.structures[0].curve);
     StabilityOutcome {
         limit,
         dt,
