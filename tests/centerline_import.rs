@@ -154,6 +154,7 @@ fn open_options(h: f64) -> BuildOptions {
         radius_scale: 1.0,
         extend_ends: 0.0,
         reach_cells: 2.0,
+        bridge_length: 1.0,
     }
 }
 

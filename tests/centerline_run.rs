@@ -10,6 +10,7 @@ use ibvessel::grid::{FaceBc, Side};
 use ibvessel::model::{Model, Scenario};
 use ibvessel::scene::load_scene;
 use ibvessel::simulation::{run, NoProgress, RunOptions};
+use ibvessel::vessel::SegmentKind;
 use std::path::Path;
 
 fn col(s: &Series, name: &str) -> Vec<f64> {
@@ -349,19 +350,26 @@ fn a_centerline_whose_ends_line_up_runs_in_the_periodic_box() {
     let loaded = load_scene(Path::new(BOX), &sets).unwrap();
     let model = Model::from_scene(&loaded).unwrap();
     let v = model.structures.vessel.as_ref().unwrap();
-    // The walls close through the wrap, and the driving regions are the bridges' lumens.
+    // The walls close through the wrap, as the built-in vessel's: a 1 cm stiff bridge at
+    // each end of the artery, whose lumen is the driving region, then a soft reservoir wall
+    // through the wrap (without it the two pumps would fight across a sealed rigid loop).
     assert_eq!(v.walls.left.closed_periodic_y, Some(16.0));
+    let kinds: Vec<SegmentKind> = v.walls.left.segments.iter().map(|s| s.0).collect();
+    assert_eq!(
+        kinds,
+        [
+            SegmentKind::Reservoir,
+            SegmentKind::Bridge,
+            SegmentKind::Artery,
+            SegmentKind::Bridge,
+            SegmentKind::Reservoir
+        ],
+        "{kinds:?}"
+    );
     let r = &v.regions;
-    assert!(
-        r.up.rect.y[0] >= 13.0 - 1e-6 && r.up.rect.y[1] > 15.9,
-        "{:?}",
-        r.up
-    );
-    assert!(
-        r.dw.rect.y[1] <= 3.0 + 1e-6 && r.dw.rect.y[0] < 0.1,
-        "{:?}",
-        r.dw
-    );
+    let near = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 0.07 && (a[1] - b[1]).abs() < 0.07;
+    assert!(near(r.up.rect.y, [13.0, 14.0]), "{:?}", r.up);
+    assert!(near(r.dw.rect.y, [2.0, 3.0]), "{:?}", r.dw);
     assert!((r.up.half_width - 0.85).abs() < 1e-6, "{:?}", r.up);
     let out = dir.path().join("run");
     std::fs::create_dir(&out).unwrap();

@@ -308,6 +308,7 @@ fn example_centerline_builds_smooth_walls() {
         radius_scale: 1.0,
         extend_ends: 0.0,
         reach_cells: 2.0,
+        bridge_length: 1.0,
     };
     let v = build_walls(&c, &options).unwrap();
     for w in [&v.left, &v.right] {

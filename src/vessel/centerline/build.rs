@@ -280,6 +280,10 @@ fn end_pieces(
             )));
         }
         let anchor_length = (d - 0.5 * o.ds) / cos;
+        let bridge_length = match o.layout {
+            VesselLayout::Open => anchor_length,
+            VesselLayout::PeriodicBox => o.bridge_length.min(anchor_length),
+        };
         let end = [
             tip[0] + anchor_length * out_dir[0],
             tip[1] + anchor_length * out_dir[1],
@@ -291,6 +295,7 @@ fn end_pieces(
                 center: end,
                 half_width: s.r,
                 anchor_length,
+                bridge_length,
             },
         ));
     }
@@ -323,10 +328,18 @@ fn pieces(
         a.p[0] + o.extend_ends * d0[0],
         a.p[1] + o.extend_ends * d0[1],
     ];
+    // In the box an anchor is a soft reservoir wall from the side, then the stiff bridge
+    // (the driving region's lumen) up to the artery: the reservoir is the compliance that
+    // takes up the difference of the two pumps' fluxes, without which the lumen would be a
+    // sealed rigid loop through the wrap with Ω_up and Ω_dw fighting across it.
+    let reservoir = |e: &EndPlacement| e.anchor_length - e.bridge_length;
+    let at = |p: [f64; 2], d: [f64; 2], l: f64| [p[0] + l * d[0], p[1] + l * d[1]];
+    let r0 = reservoir(&ends[0].1);
+    out.push(straight(e0, back(d0), r0, a.r, 0.0, SegmentKind::Reservoir));
     out.push(straight(
-        e0,
+        at(e0, back(d0), r0),
         back(d0),
-        ends[0].1.anchor_length,
+        ends[0].1.bridge_length,
         a.r,
         0.0,
         anchor,
@@ -353,7 +366,17 @@ fn pieces(
         b.p[0] + o.extend_ends * d1[0],
         b.p[1] + o.extend_ends * d1[1],
     ];
-    out.push(straight(ext1, d1, ends[1].1.anchor_length, b.r, t1, anchor));
+    let bridge1 = ends[1].1.bridge_length;
+    out.push(straight(ext1, d1, bridge1, b.r, t1, anchor));
+    let r1 = reservoir(&ends[1].1);
+    out.push(straight(
+        at(ext1, d1, bridge1),
+        d1,
+        r1,
+        b.r,
+        t1,
+        SegmentKind::Reservoir,
+    ));
     out.retain(|p| !matches!(p, Piece::Straight { length, .. } if *length <= 1e-12));
     out
 }

@@ -63,6 +63,10 @@ pub struct BuildOptions {
     /// Half the kernel support in cells (2 for the 4-point kernels): how far a wall point's
     /// spreading reaches.
     pub reach_cells: f64,
+    /// Periodic box: length of the stiff bridge at each end, next to the artery (cm); the
+    /// rest of the end's anchor, towards the wrap, is a soft reservoir wall, as in the
+    /// built-in vessel (src/vessel/geometry.rs). Ignored by the open layout.
+    pub bridge_length: f64,
 }
 
 /// Where one end of the vessel meets the domain.
@@ -74,6 +78,9 @@ pub struct EndPlacement {
     pub half_width: f64,
     /// Length of the anchor from the end to the side (cm).
     pub anchor_length: f64,
+    /// The stiff part of the anchor next to the artery (the driving region's lumen, cm): the
+    /// whole anchor in the open layout, at most `BuildOptions::bridge_length` in the box.
+    pub bridge_length: f64,
 }
 
 /// Numbers `ibvessel geometry` prints.

@@ -133,11 +133,14 @@ fn tissue_probe(
     Ok(rect)
 }
 
-/// The lumen of an end's anchor, at least h long.
+/// The lumen of an end's bridge (the stiff part of its anchor next to the artery), at least h
+/// long.
 fn end_region(e: &EndPlacement, h: f64) -> DrivingRegion {
     let n = e.side.outward();
     let length = e.anchor_length.max(h);
     let inner = [e.center[0] - length * n[0], e.center[1] - length * n[1]];
+    let bridge = e.bridge_length.max(h).min(length);
+    let outer = [inner[0] + bridge * n[0], inner[1] + bridge * n[1]];
     let across = [n[1].abs(), n[0].abs()];
     let corner = |s: f64, p: [f64; 2]| {
         [
@@ -145,7 +148,7 @@ fn end_region(e: &EndPlacement, h: f64) -> DrivingRegion {
             p[1] + s * e.half_width * across[1],
         ]
     };
-    let (a, b) = (corner(-1.0, inner), corner(1.0, e.center));
+    let (a, b) = (corner(-1.0, inner), corner(1.0, outer));
     DrivingRegion {
         rect: Rect {
             x: [a[0].min(b[0]), a[0].max(b[0])],

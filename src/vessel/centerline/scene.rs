@@ -39,6 +39,7 @@ pub fn scene_walls(
                 radius_scale: spec.radius_scale,
                 extend_ends: spec.extend_ends,
                 reach_cells,
+                bridge_length: spec.bridge_length,
             },
         )
     }))
