@@ -5,8 +5,8 @@
 //! methods in fixed places and never asks which scenario it runs.
 
 use crate::diagnostics::cycle::VesselSample;
-use crate::fluid::FluidSolver;
-use crate::grid::{BoundaryConditions, Grid, StaggeredVelocity};
+use crate::fluid::{FluidSolver, Relaxation};
+use crate::grid::{BoundaryConditions, Grid};
 use crate::ib::IbSystem;
 use ndarray::Array2;
 
@@ -28,20 +28,14 @@ pub trait ScenarioDriver {
         None
     }
 
-    /// Whether [`Self::add_forcing`] adds anything (the run then keeps a force field).
+    /// Whether [`Self::add_driving`] lists any faces.
     fn drives(&self) -> bool {
         false
     }
 
-    /// Adds the scenario's Eulerian forcing of the step tⁿ → tⁿ + dt into `out` (dyn/cm³).
-    fn add_forcing(
-        &self,
-        _vel: &StaggeredVelocity,
-        _t: f64,
-        _dt: f64,
-        _out: &mut StaggeredVelocity,
-    ) {
-    }
+    /// Lists the faces the scenario drives over the step tⁿ = `t` → tⁿ + dt (driving regions)
+    /// in `out`, which the fluid's predictor relaxes towards their targets.
+    fn add_driving(&self, _t: f64, _dt: f64, _out: &mut Relaxation) {}
 
     /// After the step that reached `t` (length `dt`): controllers and outlet models advance.
     fn after_step(&mut self, _fluid: &FluidSolver, _t: f64, _dt: f64) {}

@@ -382,8 +382,17 @@ fn a_centerline_whose_ends_line_up_runs_in_the_periodic_box() {
     let s = Series::read(&out.join("series.csv")).expect("series.csv");
     let (q_up, p) = (col(&s, "q_up"), col(&s, "p_transmural"));
     assert!(q_up.iter().chain(&p).all(|v| v.is_finite()));
-    // The pumps drive the flow downstream through the lumen.
+    // The pumps drive the flow downstream through the lumen, Ω_up holding its target within
+    // 5 %, and the lumen stays near the diastolic 35 mmHg: a sealed loop with the pumps
+    // fighting shows here as hundreds of mmHg and a pump far off its target.
     assert!(q_up[q_up.len() - 1] > 0.0, "{q_up:?}");
+    let (v_up, target) = (col(&s, "v_up"), col(&s, "v_up_target"));
+    let (v, t) = (v_up[v_up.len() - 1], target[target.len() - 1]);
+    assert!(
+        (v - t).abs() < 0.05 * t.abs(),
+        "Ω_up at {v} cm/s, target {t}"
+    );
+    assert!(p.iter().all(|p| p.abs() < 60.0), "{p:?}");
 }
 
 #[test]

@@ -69,6 +69,13 @@ fn both_schemes_are_second_order_in_time() {
     assert_all_pass(&time_order_checks(64));
 }
 
+/// Fails with a driving-region force computed from uⁿ alone: order 0.96, differences
+/// 6.4e-2 and 3.3e-2 (relaxed with the other terms: 1.89, 5.6e-4 and 1.5e-4).
+#[test]
+fn the_ib_womersley_channel_is_second_order_in_time_under_both_drives() {
+    assert_all_pass(&womersley_time_order_checks(64));
+}
+
 #[test]
 fn massive_wall_oscillates_at_its_predicted_frequency_and_separation_vanishes_as_k_grows() {
     assert_all_pass(&penalty_checks());

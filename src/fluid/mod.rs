@@ -15,6 +15,7 @@ mod outlets;
 mod params;
 mod predictor;
 mod projection;
+mod relaxation;
 mod state;
 mod viscous;
 
@@ -24,6 +25,7 @@ pub use params::{
     FluidError, FluidParams, PressureSolver, SolverParams, StepStats, ViscousTreatment,
 };
 pub use projection::{divergence, max_divergence};
+pub use relaxation::Relaxation;
 pub use state::FluidState;
 
 use crate::grid::{BoundaryConditions, Grid, Side, StaggeredVelocity};
@@ -86,6 +88,9 @@ pub struct FluidSolver {
     /// Crank–Nicolson Helmholtz solvers for u and v, built for `helmholtz_dt`.
     mg_uv: Option<[Multigrid; 2]>,
     helmholtz_dt: f64,
+    /// The faces the next step relaxes towards a target (driving regions), set before each
+    /// step by whoever drives the flow; empty otherwise.
+    pub relaxation: Relaxation,
     pub steps: usize,
     /// Off except in `ibvessel bench step`.
     pub timer: PhaseTimer,
@@ -138,6 +143,7 @@ impl FluidSolver {
             fft,
             mg_uv: None,
             helmholtz_dt: 0.0,
+            relaxation: Relaxation::default(),
             steps: 0,
             timer: PhaseTimer::default(),
             grid,
@@ -332,11 +338,20 @@ impl FluidSolver {
                 lap_prev: self.lap_prev.as_ref().map(|v| comp_slice(v, comp)),
                 force: force.map(|v| comp_slice(v, comp)),
             };
-            if comp == 0 {
-                predictor::assemble_rhs::<false>(&frame, &coef, inputs, flat_mut(&mut self.rhs.u));
+            let width = inputs.width;
+            let rhs = flat_mut(if comp == 0 {
+                &mut self.rhs.u
             } else {
-                predictor::assemble_rhs::<true>(&frame, &coef, inputs, flat_mut(&mut self.rhs.v));
+                &mut self.rhs.v
+            });
+            if comp == 0 {
+                predictor::assemble_rhs::<false>(&frame, &coef, inputs, rhs);
+            } else {
+                predictor::assemble_rhs::<true>(&frame, &coef, inputs, rhs);
             }
+            let un = comp_slice(&self.vel, comp);
+            self.relaxation
+                .apply(comp, Some(&frame), width, un, rhs, coef.rho / dt);
         }
     }
 
@@ -388,6 +403,16 @@ impl FluidSolver {
                 };
                 stats.helmholtz_cycles[comp] = solve.cycles;
                 stats.helmholtz_residual[comp] = solve.residual;
+                let (star, rhs) = if comp == 0 {
+                    (&mut self.star.u, &self.rhs.u)
+                } else {
+                    (&mut self.star.v, &self.rhs.v)
+                };
+                let width = star.ncols();
+                let rho_over_dt = self.params.density / dt;
+                let (rhs, star) = (flat(rhs), flat_mut(star));
+                self.relaxation
+                    .relax_implicit_part(comp, width, rhs, star, rho_over_dt);
             } else {
                 let mut star = component_view_mut(&mut self.star, comp);
                 let rhs = component_view(&self.rhs, comp);

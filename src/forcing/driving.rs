@@ -2,25 +2,28 @@
 //!
 //! **Time integration.** Alone, `ρ ∂u/∂t = α (u₀(t) − u)` relaxes `u` towards `u₀` with the time
 //! constant `ρ/α`. Forward Euler needs `α Δt/ρ < 2` (and `< 1` not to overshoot). We integrate
-//! the term exactly instead, and hand the fluid step the *equivalent* body force
+//! the term exactly instead, together with the step's other terms `a` held constant
+//! (exponential Euler, `src/fluid/relaxation.rs`): a region hands the fluid, for each of its
+//! faces, the target `u₀(t_eff)` and the factors
 //! ```text
-//! f = ρ (u₀(t_eff) − uⁿ) (1 − E)/Δt,    E = e^{−λΔt},  λ = α/ρ,
+//! 1 − E,  φ₁ = (1 − E)/(λΔt),    E = e^{−λΔt},  λ = α/ρ,
 //! t_eff = tⁿ + θ Δt,   θ = 1/(1 − E) − 1/(λΔt)   (θ ∈ [½, 1)),
 //! ```
-//! which, added explicitly to `uⁿ` as the fluid predictor does, gives exactly
-//! `u = u₀ + (uⁿ − u₀)E` plus the integral of `u₀`'s drift: for a `u₀` that is linear in time
-//! over the step this is the exact solution of the relaxation ODE (θ is where the exact
-//! solution samples `u₀`). Properties: `|f| ≤ ρ |u₀ − uⁿ|/Δt` at any α (bounded); the
-//! deviation `u − u₀` is multiplied by `E ∈ (0, 1)` each step, so the term is unconditionally
-//! stable and never overshoots (`dt_limit` is `None`); for `λΔt → 0`, `f → α(u₀(t^{n+½}) −
-//! u^{n+½})` to second order; for `λΔt → ∞` the faces are set to `u₀(t^{n+1})` (before the
-//! projection, which then makes the field divergence-free). The other terms of the momentum
-//! equation (pressure gradient, viscosity, convection) act on top, so inside Ω₀ the velocity
-//! sits within `O(their size × ρ/α)` of `u₀`.
+//! and the predictor sets `u* = uⁿ + (u₀ − uⁿ)(1 − E) + Δt a φ₁`: for a `u₀` linear in time
+//! over the step and a constant `a` the exact solution (θ is where the exact solution
+//! samples `u₀`). Properties: the deviation `u − u₀` is multiplied by `E ∈ (0, 1)` each step,
+//! so the term is unconditionally stable and never overshoots (`dt_limit` is `None`); inside
+//! Ω₀ the velocity sits `a/λ` from `u₀` at any Δt, as in the continuous equation; for
+//! `λΔt → 0` the update tends to the time-centred `α(u₀(t^{n+½}) − u^{n+½})`.
+//!
+//! Until 2026-12-19 the region added the equivalent force `ρ (u₀ − uⁿ)(1 − E)/Δt` computed
+//! from `uⁿ` alone. In the stiff limit that sets `u* = u₀ + Δt a`: the pumps sat `Δt|∇p|/ρ`
+//! off their target, and the vessel's figures were first order in Δt (docs/ib.md §8).
 
 use crate::analysis::exact::Womersley;
 use crate::boundary::waveform::Waveform;
-use crate::grid::{Grid, StaggeredVelocity};
+use crate::fluid::Relaxation;
+use crate::grid::Grid;
 use crate::ib::DtLimit;
 use std::sync::Arc;
 
@@ -106,10 +109,6 @@ pub struct DrivingRegion {
     /// Storage index `[row, col]` and position of each driven u-face and v-face.
     u_faces: Vec<([usize; 2], [f64; 2])>,
     v_faces: Vec<([usize; 2], [f64; 2])>,
-    /// Duplicate periodic faces to keep equal to their canonical copies.
-    periodic: [bool; 2],
-    nx: usize,
-    ny: usize,
 }
 
 impl DrivingRegion {
@@ -160,9 +159,6 @@ impl DrivingRegion {
             desired,
             u_faces,
             v_faces,
-            periodic: [grid.periodic_x, grid.periodic_y],
-            nx: grid.nx,
-            ny: grid.ny,
         }
     }
 
@@ -187,35 +183,19 @@ impl DrivingRegion {
         (one_minus_e / dt, theta)
     }
 
-    /// Adds the equivalent driving force for the step tⁿ → tⁿ + Δt, given the velocity `uⁿ`
-    /// (`vel`), into `out` (dyn/cm³).
-    pub fn add_force(
-        &self,
-        vel: &StaggeredVelocity,
-        t: f64,
-        dt: f64,
-        density: f64,
-        out: &mut StaggeredVelocity,
-    ) {
+    /// Lists this region's faces for the step tⁿ → tⁿ + Δt in `out`: targets at t_eff and the
+    /// exact-integration factors (see the module notes).
+    pub fn add_relaxation(&self, t: f64, dt: f64, density: f64, out: &mut Relaxation) {
+        let x = self.alpha * dt / density;
+        if x <= 0.0 {
+            return;
+        }
         let (rate, theta) = self.factors(dt, density);
-        let te = t + theta * dt;
-        let c = density * rate;
-        for &([r, q], p) in &self.u_faces {
-            let u0 = self.desired.at(p[0], p[1], te)[0];
-            out.u[[r, q]] += c * (u0 - vel.u[[r, q]]);
-        }
-        for &([r, q], p) in &self.v_faces {
-            let v0 = self.desired.at(p[0], p[1], te)[1];
-            out.v[[r, q]] += c * (v0 - vel.v[[r, q]]);
-        }
-        if self.periodic[0] {
-            for j in 1..=self.ny {
-                out.u[[j, self.nx + 1]] = out.u[[j, 1]];
-            }
-        }
-        if self.periodic[1] {
-            for i in 1..=self.nx {
-                out.v[[self.ny + 1, i]] = out.v[[1, i]];
+        let (decay, te) = (rate * dt, t + theta * dt);
+        let phi1 = decay / x;
+        for (comp, faces) in [&self.u_faces, &self.v_faces].into_iter().enumerate() {
+            for &(at, p) in faces {
+                out.push(comp, at, self.desired.at(p[0], p[1], te)[comp], decay, phi1);
             }
         }
     }
@@ -253,10 +233,11 @@ impl DrivingRegion {
 mod tests {
     use super::*;
 
+    /// The factors make the relaxation exact for ρ u' = α (u₀(t) − u) with u₀ = a + b t
+    /// (`src/fluid/relaxation.rs` tests the update with the other terms): at small and huge α
+    /// the listed target and decay give the exact solution.
     #[test]
     fn exact_relaxation_with_linear_target() {
-        // Without other terms u_{n+1} = uⁿ + Δt f/ρ must equal the exact solution of
-        // ρ u' = α (u₀(t) − u) for u₀ = a + b t, at small and huge α.
         let grid = Grid::new([0.0, 1.0], [0.0, 1.0], [4, 4], [true, true]);
         for alpha in [1e-3, 0.7, 50.0, 1e9] {
             let (a, b, rho, dt, t0, u_n) = (0.3, 2.0, 1.05, 0.1, 0.4, -1.0);
@@ -267,11 +248,10 @@ mod tests {
                 alpha,
                 DesiredVelocity::Field(Arc::new(move |_, _, t| [a + b * t, 0.0])),
             );
-            let mut vel = StaggeredVelocity::zeros(&grid);
-            vel.u.fill(u_n);
-            let mut f = StaggeredVelocity::zeros(&grid);
-            reg.add_force(&vel, t0, dt, rho, &mut f);
-            let got = u_n + dt * f.u[[2, 2]] / rho;
+            assert_eq!(reg.face_counts(), (16, 16));
+            let (rate, theta) = reg.factors(dt, rho);
+            let u0 = a + b * (t0 + theta * dt);
+            let got = u_n + (u0 - u_n) * rate * dt;
             let lam = alpha / rho;
             let e = (-lam * dt).exp();
             // Exact: u(t) = u₀(t) − b/λ + C e^{−λ(t − t0)}.
@@ -281,7 +261,6 @@ mod tests {
                 (got - exact).abs() < 1e-9,
                 "alpha {alpha}: {got} vs {exact}"
             );
-            assert!(f.u[[2, 2]].abs() <= rho * 3.0 / dt);
         }
     }
 }

@@ -6,8 +6,8 @@ use crate::boundary::feedback::{center_velocity, flux_from_center_velocity, Pres
 use crate::diagnostics::cycle::VesselSample;
 use crate::diagnostics::probes::{flux_y, v_at, CellSet};
 use crate::diagnostics::vessel::{lumen_area, mid_crossings, VesselRow, VESSEL_COLUMNS};
-use crate::fluid::FluidSolver;
-use crate::grid::{Grid, StaggeredVelocity};
+use crate::fluid::{FluidSolver, Relaxation};
+use crate::grid::Grid;
 use crate::ib::IbSystem;
 use crate::scenario::{DriverState, ScenarioDriver};
 use crate::units::dyn_to_mmhg;
@@ -124,9 +124,9 @@ impl ScenarioDriver for BoxDriver {
         !self.setup.regions.is_empty()
     }
 
-    fn add_forcing(&self, vel: &StaggeredVelocity, t: f64, dt: f64, out: &mut StaggeredVelocity) {
+    fn add_driving(&self, t: f64, dt: f64, out: &mut Relaxation) {
         for r in &self.setup.regions {
-            r.add_force(vel, t, dt, self.density, out);
+            r.add_relaxation(t, dt, self.density, out);
         }
     }
 

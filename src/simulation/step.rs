@@ -35,8 +35,11 @@ pub struct Simulation<'m> {
     /// What the last step's solves did.
     pub last_stats: StepStats,
     bc_next: BoundaryConditions,
-    /// The Eulerian force at n + ½ (body force and driving), when the scene has one.
+    /// The body force at n + ½ during a step; after it, plus the driving regions'
+    /// equivalent force (the `forcing` output field). `None` when the scene has neither.
     force: Option<StaggeredVelocity>,
+    /// Whether the model has a body force (the step then reads `force`).
+    body_force: bool,
     blowup: f64,
     /// Off except in `ibvessel bench step` ([`Simulation::time_phases`]).
     timer: PhaseTimer,
@@ -74,8 +77,8 @@ impl<'m> Simulation<'m> {
             fluid.set_velocity(&sample_velocity(grid, e.flow(), 0.0));
         }
         let ib = build_ib(model, &fluid)?;
-        let force = (body_force(model, 0.0).is_some() || driver.drives())
-            .then(|| StaggeredVelocity::zeros(grid));
+        let has_body_force = body_force(model, 0.0).is_some();
+        let force = (has_body_force || driver.drives()).then(|| StaggeredVelocity::zeros(grid));
         Ok(Simulation {
             model,
             fluid,
@@ -85,6 +88,7 @@ impl<'m> Simulation<'m> {
             last_stats: StepStats::default(),
             bc_next: model.bc.clone(),
             force,
+            body_force: has_body_force,
             blowup: 1e3 * model.velocity_scale().max(1e-12),
             timer: PhaseTimer::default(),
             stretch: None,
@@ -92,7 +96,8 @@ impl<'m> Simulation<'m> {
         })
     }
 
-    /// The Eulerian forcing of the last step (body force and driving), when the scene has one.
+    /// The Eulerian forcing of the last step (body force and the driving regions' equivalent
+    /// force), when the scene has one.
     pub fn eulerian_forcing(&self) -> Option<&StaggeredVelocity> {
         self.force.as_ref()
     }
@@ -137,6 +142,7 @@ impl<'m> Simulation<'m> {
         self.timer.lap(Phase::Forcing);
         // The coupled step's phases are timed by the IB system and the fluid solver.
         self.last_stats = self.coupled_fluid_step(t, dt)?;
+        self.record_driving_force();
         let converged = self.last_stats.pressure_converged && self.last_stats.helmholtz_converged;
         self.unconverged_streak = if converged {
             0
@@ -191,19 +197,30 @@ impl<'m> Simulation<'m> {
             .fill_boundary(t_next, grid, v, &mut self.bc_next);
     }
 
-    /// The Eulerian forcing of the step at tⁿ⁺½: the body force and the scenario's driving.
+    /// The Eulerian forcing of the step: the body force at tⁿ⁺½ and the faces the scenario
+    /// drives (relaxed by the fluid's predictor, `src/fluid/relaxation.rs`).
     fn forcing(&mut self, t: f64, dt: f64) {
         if let Some(f) = self.force.as_mut() {
             let (fx, fy) = body_force(self.model, t + 0.5 * dt).unwrap_or((0.0, 0.0));
             f.u.fill(fx);
             f.v.fill(fy);
-            self.driver.add_forcing(&self.fluid.vel, t, dt, f);
+        }
+        self.fluid.relaxation.clear();
+        self.driver.add_driving(t, dt, &mut self.fluid.relaxation);
+    }
+
+    /// After the step: the driving regions' equivalent force joins the body force in the
+    /// `forcing` output field.
+    fn record_driving_force(&mut self) {
+        if let Some(f) = self.force.as_mut() {
+            let grid = &self.model.grid;
+            self.fluid.relaxation.add_equivalent_force(grid, f);
         }
     }
 
     /// The fluid step, coupled to the immersed structures when there are any.
     fn coupled_fluid_step(&mut self, t: f64, dt: f64) -> Result<StepStats, RunError> {
-        let force = self.force.as_ref();
+        let force = self.force.as_ref().filter(|_| self.body_force);
         let (guard, at, e) = match self.ib.as_mut() {
             Some(ib) => match ib.step(&mut self.fluid, dt, &self.bc_next, force) {
                 Ok(s) => {

@@ -108,6 +108,7 @@ pub fn run_all(quick: bool) -> Vec<FlowCheck> {
         }
     }
     out.extend(time_order_checks(64));
+    out.extend(womersley_time_order_checks(64));
     out.extend(penalty_checks());
     out.extend(stability_checks(KernelKind::Peskin4));
     out
@@ -205,6 +206,29 @@ pub fn time_order_checks(n: usize) -> Vec<FlowCheck> {
             o.seconds_per_step * 1e3
         );
         let name = format!("peskin4: time order ({scheme:?})");
+        out.push(FlowCheck::at_least(&name, o.order, 1.8, note.clone()));
+        out.push(FlowCheck::at_most(name, o.order, 2.3, note));
+    }
+    out
+}
+
+/// The coupled IB Womersley channel is second order in time under either drive: the
+/// observed order from differences between N, 2N and 4N steps per cycle (N at least 100 and
+/// the walls' explicit limit; one cycle from the exact start, `n_across` cells across 4 cm)
+/// lies in [1.8, 2.3]. With the driving
+/// regions this holds because they relax exactly together with the step's other terms
+/// (`src/fluid/relaxation.rs`); a relaxation force computed from uⁿ alone made it first order.
+pub fn womersley_time_order_checks(n_across: usize) -> Vec<FlowCheck> {
+    let mut out = Vec::new();
+    for drive in [WomersleyDrive::BodyForce, WomersleyDrive::DrivingRegions] {
+        let o = womersley_ib_time_order(KernelKind::Peskin4, n_across, drive, 100);
+        let note = format!(
+            "relative differences {:.2e}, {:.2e}; {:.2} ms/step",
+            o.differences[0],
+            o.differences[1],
+            o.seconds_per_step * 1e3
+        );
+        let name = format!("peskin4: Womersley IB ({drive:?}) time order");
         out.push(FlowCheck::at_least(&name, o.order, 1.8, note.clone()));
         out.push(FlowCheck::at_most(name, o.order, 2.3, note));
     }

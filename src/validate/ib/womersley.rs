@@ -46,6 +46,70 @@ pub fn womersley_ib(
     }
 }
 
+/// Temporal order of the coupled IB Womersley channel: one cycle from the exact start at
+/// `steps` (or the walls' explicit limit, if larger), 2×, 4× the steps per cycle on one grid,
+/// the velocity at the cycle's end compared between successive Δt (max over the channel's
+/// band, relative to the largest |v| there). The
+/// regions' α is fixed at its value for the coarsest Δt (λΔt = 20 there), so the three runs
+/// solve one problem (the default α = 20ρ/Δt changes with Δt).
+pub fn womersley_ib_time_order(
+    kind: KernelKind,
+    n_across: usize,
+    drive: WomersleyDrive,
+    steps: usize,
+) -> TimeOrder {
+    let mut finals = Vec::new();
+    let mut alpha = None;
+    let mut seconds_per_step = 0.0;
+    // The walls' springs may need more steps than asked for: start the sequence there.
+    let base = IbChannel::new(kind, n_across, drive, steps).steps_per_cycle;
+    for k in 0..3 {
+        let mut case = IbChannel::new(kind, n_across, drive, base << k);
+        let a = *alpha.get_or_insert(case.regions.first().map_or(0.0, |r| r.alpha));
+        for reg in &mut case.regions {
+            reg.alpha = a;
+        }
+        let start = std::time::Instant::now();
+        case.run(1);
+        seconds_per_step = start.elapsed().as_secs_f64() / case.steps_per_cycle as f64;
+        finals.push(case.fluid.vel.clone());
+    }
+    // Compared where the validation measures the error: v inside the channel, outside the
+    // kernel's band at the walls and (regions) away from the regions. The fluid outside the
+    // walls is driven only through them and is not part of the problem.
+    let probe = IbChannel::new(kind, n_across, drive, base);
+    let grid = &probe.grid;
+    let margin = kind.kernel().support() as f64 * 0.5 * grid.h();
+    let ly = probe.ly;
+    let in_band = |x: f64, y: f64| {
+        x.abs() < RADIUS - margin
+            && (drive == WomersleyDrive::BodyForce
+                || (y > 2.0 * REGION_HEIGHT && y < ly - 2.0 * REGION_HEIGHT))
+    };
+    let faces: Vec<[usize; 2]> = (0..grid.ny)
+        .flat_map(|j| (0..grid.nx).map(move |i| (i, j)))
+        .filter(|&(i, j)| {
+            let (x, y) = grid.v_face(i, j);
+            in_band(x, y)
+        })
+        .map(|(i, j)| [j + 1, i + 1])
+        .collect();
+    let band_max = |a: &StaggeredVelocity| faces.iter().fold(0.0f64, |m, &f| m.max(a.v[f].abs()));
+    let scale = band_max(&finals[2]);
+    let diff = |a: &StaggeredVelocity, b: &StaggeredVelocity| {
+        faces
+            .iter()
+            .fold(0.0f64, |m, &f| m.max((a.v[f] - b.v[f]).abs()))
+            / scale
+    };
+    let differences = [diff(&finals[0], &finals[1]), diff(&finals[1], &finals[2])];
+    TimeOrder {
+        differences,
+        order: (differences[0] / differences[1]).log2(),
+        seconds_per_step,
+    }
+}
+
 /// Half the channel's width (cm), its viscosity (g/cm/s) and the box's width (cm).
 const RADIUS: f64 = 0.925;
 const VISCOSITY: f64 = 0.25;
@@ -170,8 +234,9 @@ impl IbChannel {
             let w = &self.inner;
             force.v.fill(w.amplitude * (w.omega * (t + 0.5 * dt)).cos());
         }
+        self.fluid.relaxation.clear();
         for reg in &self.regions {
-            reg.add_force(&self.fluid.vel, t, dt, rho, force);
+            reg.add_relaxation(t, dt, rho, &mut self.fluid.relaxation);
         }
         self.ib
             .step(&mut self.fluid, dt, &self.bc, Some(force))
