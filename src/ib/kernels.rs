@@ -84,8 +84,21 @@ pub fn effective_width_cells(support: usize) -> f64 {
 /// First stencil node and `r0` for a point at `s` grid units from node 0 (module docs).
 #[inline]
 pub fn stencil_start(s: f64, support: usize) -> (isize, f64) {
-    let i0 = (s - 0.5 * support as f64).floor() as isize + 1;
+    let i0 = floor_to_isize(s - 0.5 * support as f64) + 1;
     (i0, s - i0 as f64)
+}
+
+/// `x.floor() as isize`, exactly, without the libm call that `floor` becomes on the baseline
+/// x86-64 target (no SSE4.1 `roundsd`): it was ≈ 1 % of the default scene's profile. The
+/// truncation saturates as `as` does, and NaN gives 0 in both forms.
+#[inline]
+fn floor_to_isize(x: f64) -> isize {
+    let t = x as isize;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
 }
 
 /// The kernels available to a scene.

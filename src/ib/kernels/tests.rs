@@ -224,3 +224,27 @@ fn composite_bspline_pieces() {
         );
     }
 }
+
+/// The libm-free floor equals `floor() as isize` everywhere a stencil can start, at the
+/// integers, next to them and beyond the representable range.
+#[test]
+fn floor_to_isize_matches_floor() {
+    let mut st = 7u64;
+    let mut xs = vec![0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 1e300, -1e300, f64::NAN];
+    xs.extend([
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::EPSILON,
+        -f64::EPSILON,
+    ]);
+    for k in -40..=40 {
+        let i = k as f64;
+        xs.extend([i, i + 1e-13, i - 1e-13, i + 0.5]);
+    }
+    for _ in 0..10_000 {
+        xs.push(2000.0 * (lcg(&mut st) - 0.5));
+    }
+    for x in xs {
+        assert_eq!(floor_to_isize(x), x.floor() as isize, "x = {x:e}");
+    }
+}

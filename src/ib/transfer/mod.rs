@@ -94,7 +94,12 @@ impl Axis {
     #[inline]
     fn fill(&self, i0: isize, w: usize, out: &mut [u32]) {
         if self.periodic {
-            let mut i = i0.rem_euclid(self.n);
+            // Most stencils start inside the axis: the division only for those that wrap.
+            let mut i = if (0..self.n).contains(&i0) {
+                i0
+            } else {
+                i0.rem_euclid(self.n)
+            };
             for o in out.iter_mut().take(w) {
                 *o = (i + 1) as u32;
                 i += 1;
@@ -148,6 +153,31 @@ fn gather(st: &Stencil, f: &ArrayView2<f64>, w: usize) -> f64 {
         acc += st.wy[a] * line;
     }
     acc
+}
+
+/// The stencil of a point for a component on its axes `(ax, ay)`, kernel support `w`.
+#[inline]
+fn stencil_on(
+    (ax, ay): (Axis, Axis),
+    kernel: &dyn Kernel,
+    w: usize,
+    c: Component,
+    p: [f64; 2],
+) -> Stencil {
+    let mut st = Stencil::default();
+    let (i0, rx) = stencil_start((p[0] - ax.origin) / ax.h, w);
+    let (j0, ry) = stencil_start((p[1] - ay.origin) / ay.h, w);
+    let x_is_normal = c == Component::U;
+    kernel.component_weights(x_is_normal, rx, &mut st.wx);
+    kernel.component_weights(!x_is_normal, ry, &mut st.wy);
+    ax.fill(i0, w, &mut st.cols);
+    ay.fill(j0, w, &mut st.rows);
+    st.key = if ay.periodic {
+        st.rows[0] - 1
+    } else {
+        (ay.map(j0) - ay.lo) as u32
+    };
+    st
 }
 
 impl TransferGrid {
@@ -222,24 +252,28 @@ impl TransferGrid {
         }
     }
 
+    /// The (x, y) axes of u and of v, made once per batch of points rather than per stencil.
+    fn component_axes(&self) -> [(Axis, Axis); 2] {
+        [self.axes(Component::U), self.axes(Component::V)]
+    }
+
     /// The stencil of a point for a component (storage indices include the ghost offset).
     pub fn stencil(&self, kernel: &dyn Kernel, c: Component, p: [f64; 2]) -> Stencil {
-        let (ax, ay) = self.axes(c);
-        let w = kernel.support();
-        let mut st = Stencil::default();
-        let (i0, rx) = stencil_start((p[0] - ax.origin) / ax.h, w);
-        let (j0, ry) = stencil_start((p[1] - ay.origin) / ay.h, w);
-        let x_is_normal = c == Component::U;
-        kernel.component_weights(x_is_normal, rx, &mut st.wx);
-        kernel.component_weights(!x_is_normal, ry, &mut st.wy);
-        ax.fill(i0, w, &mut st.cols);
-        ay.fill(j0, w, &mut st.rows);
-        st.key = if ay.periodic {
-            st.rows[0] - 1
-        } else {
-            (ay.map(j0) - ay.lo) as u32
-        };
-        st
+        stencil_on(self.axes(c), kernel, kernel.support(), c, p)
+    }
+
+    /// The u and v stencils of one point.
+    #[inline]
+    fn stencil_pair(
+        axes: &[(Axis, Axis); 2],
+        kernel: &dyn Kernel,
+        w: usize,
+        p: [f64; 2],
+    ) -> [Stencil; 2] {
+        [
+            stencil_on(axes[0], kernel, w, Component::U, p),
+            stencil_on(axes[1], kernel, w, Component::V, p),
+        ]
     }
 
     /// `out[k] = (J u)(X_k)`: the velocity at each point (parallel over points).
@@ -255,13 +289,13 @@ impl TransferGrid {
         assert_eq!(v.dim(), self.shape(Component::V), "v array shape");
         assert_eq!(points.len(), out.len());
         let w = kernel.support();
+        let axes = self.component_axes();
         points
             .par_iter()
             .zip(out.par_iter_mut())
             .with_min_len(64)
             .for_each(|(p, o)| {
-                let su = self.stencil(kernel, Component::U, *p);
-                let sv = self.stencil(kernel, Component::V, *p);
+                let [su, sv] = Self::stencil_pair(&axes, kernel, w, *p);
                 *o = [gather(&su, &u, w), gather(&sv, &v, w)];
             });
     }
@@ -275,15 +309,11 @@ impl TransferGrid {
         out: &mut Vec<[Stencil; 2]>,
     ) {
         out.resize(points.len(), Default::default());
+        let (axes, w) = (self.component_axes(), kernel.support());
         out.par_iter_mut()
             .zip(points.par_iter())
             .with_min_len(64)
-            .for_each(|(s, p)| {
-                *s = [
-                    self.stencil(kernel, Component::U, *p),
-                    self.stencil(kernel, Component::V, *p),
-                ]
-            });
+            .for_each(|(s, p)| *s = Self::stencil_pair(&axes, kernel, w, *p));
     }
 
     /// [`Self::interpolate`] at points whose stencils [`Self::stencils_into`] made (same
