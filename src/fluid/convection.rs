@@ -20,7 +20,10 @@ pub enum ConvectionScheme {
 /// `out = (u·∇)a` at every free face of `a`; zero at prescribed faces and ghosts.
 ///
 /// `a` is the component (flat, memory rows of `wa`), `b` the other component (rows of `wb`),
-/// both read in `a`'s frame through [`Map`]`<T>`; `out` has `a`'s layout.
+/// both read in `a`'s frame through [`Map`]`<T>`; `out` has `a`'s layout. `cross` (same
+/// layout) is scratch: the upwind form keeps there the fluxes between memory rows, each
+/// shared by the faces on either side of its interface.
+#[allow(clippy::too_many_arguments)]
 pub fn convection<const T: bool>(
     a: &[f64],
     wa: usize,
@@ -29,6 +32,7 @@ pub fn convection<const T: bool>(
     f: &ComponentFrame,
     scheme: ConvectionScheme,
     out: &mut [f64],
+    cross: &mut [f64],
 ) {
     let fluxes = Fluxes::<T> {
         a,
@@ -39,7 +43,7 @@ pub fn convection<const T: bool>(
     };
     match scheme {
         ConvectionScheme::Centered => centered::<T>(&fluxes, out),
-        ConvectionScheme::Upwind => upwind::<T>(&fluxes, out),
+        ConvectionScheme::Upwind => upwind::<T>(&fluxes, out, cross),
     }
 }
 
@@ -106,14 +110,33 @@ impl<const T: bool> Fluxes<'_, T> {
     }
 }
 
-/// The upwind form over runs of free faces: each interface along a memory row is computed
-/// once and shared by the two faces beside it (the same values, in the same arithmetic, as
-/// computing it for each face), the interfaces across rows per face.
-fn upwind<const T: bool>(fl: &Fluxes<'_, T>, out: &mut [f64]) {
+/// The upwind form over runs of free faces. Each interface is computed once and shared by
+/// the two faces beside it: those along a memory row within the run, those between memory
+/// rows in a first pass into `cross` (at the flat index of the face below or left of the
+/// interface). Same values, in the same arithmetic, as computing every interface for each
+/// face: the output is identical bit for bit, with 2 limiter calls per face instead of 3.
+fn upwind<const T: bool>(fl: &Fluxes<'_, T>, out: &mut [f64], cross: &mut [f64]) {
     let f = fl.f;
     let (sn, st) = (fl.ma.sn(), fl.ma.st());
     let width = fl.ma.width;
     let (ihn, iht) = (1.0 / f.h_normal, 1.0 / f.h_tang);
+    // The interface between memory rows above/right of each free face.
+    par_free_runs::<T, _>(cross, width, f, |start, run| {
+        let (r, p0) = (start / width, start % width);
+        for (q, o) in run.iter_mut().enumerate() {
+            *o = if !T {
+                fl.upwind_above(r, p0 + q, start + q)
+            } else {
+                fl.upwind_right(r, start + q)
+            };
+        }
+        0.0
+    });
+    let cross = &*cross;
+    // An edge column (the first or last face of a non-periodic normal axis) may be free in
+    // one tangential row and prescribed in the next (outlet segments): its interfaces with
+    // the previous memory row are computed here, not looked up.
+    let edge = |ii: usize| !f.periodic_normal && (ii == 1 || ii == f.n_normal + 1);
     par_free_runs::<T, _>(out, width, f, |start, run| {
         let (r, p0) = (start / width, start % width);
         if !T {
@@ -123,20 +146,29 @@ fn upwind<const T: bool>(fl: &Fluxes<'_, T>, out: &mut [f64]) {
             for (q, o) in run.iter_mut().enumerate() {
                 let (ii, k) = (p0 + q, start + q);
                 let right = fl.upwind_right(ii, k);
-                let top = fl.upwind_above(jj, ii, k);
-                let bottom = fl.upwind_above(jj - 1, ii, k - st);
+                let top = cross[k];
+                let bottom = if jj == 1 || edge(ii) {
+                    fl.upwind_above(jj - 1, ii, k - st)
+                } else {
+                    cross[k - st]
+                };
                 *o = (right - left) * ihn + (top - bottom) * iht;
                 left = right;
             }
         } else {
             // Memory row = frame column ii; the run goes along the tangential axis.
             let ii = r;
+            let left_computed = ii == 1 || edge(ii - 1);
             let mut bottom = fl.upwind_above(p0 - 1, ii, start - st);
             for (q, o) in run.iter_mut().enumerate() {
                 let (jj, k) = (p0 + q, start + q);
                 let top = fl.upwind_above(jj, ii, k);
-                let right = fl.upwind_right(ii, k);
-                let left = fl.upwind_right(ii - 1, k - sn);
+                let right = cross[k];
+                let left = if left_computed {
+                    fl.upwind_right(ii - 1, k - sn)
+                } else {
+                    cross[k - sn]
+                };
                 *o = (right - left) * ihn + (top - bottom) * iht;
                 bottom = top;
             }

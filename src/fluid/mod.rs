@@ -283,9 +283,12 @@ impl FluidSolver {
         let (u, v) = (flat(&self.vel.u), flat(&self.vel.v));
         if let Some(scheme) = self.params.convection {
             let (cu, cv) = (&mut self.conv.u, &mut self.conv.v);
+            // `corr` is the Helmholtz solve's scratch, free until `viscous_solve`: here it
+            // holds the convective fluxes between memory rows.
+            let (xu, xv) = (flat_mut(&mut self.corr.u), flat_mut(&mut self.corr.v));
             rayon::join(
-                || convection::convection::<false>(u, wu, v, wv, &fu, scheme, flat_mut(cu)),
-                || convection::convection::<true>(v, wv, u, wu, &fv, scheme, flat_mut(cv)),
+                || convection::convection::<false>(u, wu, v, wv, &fu, scheme, flat_mut(cu), xu),
+                || convection::convection::<true>(v, wv, u, wu, &fv, scheme, flat_mut(cv), xv),
             );
         }
         if self.params.viscosity > 0.0 {
