@@ -141,8 +141,19 @@ impl TransferScratch {
     }
 }
 
-/// `Σ_a wy[a] Σ_b wx[b] f[row a, col b]`: one component at one point.
+/// `Σ_a wy[a] Σ_b wx[b] f[row a, col b]`: one component at one point. The 4-point kernels
+/// (the scenes' default) take a copy with the support fixed at compile time, whose loops
+/// unroll; the sums run in the same order, so the value is the same bit for bit.
 fn gather(st: &Stencil, f: &ArrayView2<f64>, w: usize) -> f64 {
+    if w == 4 {
+        gather_n(st, f, 4)
+    } else {
+        gather_n(st, f, w)
+    }
+}
+
+#[inline(always)]
+fn gather_n(st: &Stencil, f: &ArrayView2<f64>, w: usize) -> f64 {
     let mut acc = 0.0;
     for a in 0..w {
         let row = st.rows[a] as usize;

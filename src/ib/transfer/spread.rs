@@ -53,6 +53,20 @@ impl RawField {
     }
 }
 
+impl RawField {
+    /// `f[row a, col b] += (val·wy[a])·wx[b]` over a stencil of support `w`.
+    #[inline(always)]
+    fn add_stencil(&self, st: &Stencil, val: f64, w: usize) {
+        for a in 0..w {
+            let row = st.rows[a] as usize;
+            let ca = val * st.wy[a];
+            for b in 0..w {
+                self.add(row, st.cols[b] as usize, ca * st.wx[b]);
+            }
+        }
+    }
+}
+
 impl TransferGrid {
     /// `fu, fv += S F`: spread force densities `F_k` (dyn/cm²) with arclength weights `Δs_k`
     /// onto the face arrays (dyn/cm³). Allocates its own scratch; use [`Self::spread_with`] in
@@ -187,12 +201,12 @@ impl TransferGrid {
             if val == 0.0 {
                 return;
             }
-            for a in 0..w {
-                let row = st.rows[a] as usize;
-                let ca = val * st.wy[a];
-                for b in 0..w {
-                    raw.add(row, st.cols[b] as usize, ca * st.wx[b]);
-                }
+            // The 4-point kernels (the scenes' default) with the support a constant, so the
+            // loops unroll; same products in the same order.
+            if w == 4 {
+                raw.add_stencil(st, val, 4);
+            } else {
+                raw.add_stencil(st, val, w);
             }
         };
         if strategy == SpreadStrategy::Serial || n_strips < 2 {
