@@ -166,7 +166,9 @@ fn gather_n(st: &Stencil, f: &ArrayView2<f64>, w: usize) -> f64 {
     acc
 }
 
-/// The stencil of a point for a component on its axes `(ax, ay)`, kernel support `w`.
+/// The stencil of a point for a component on its axes `(ax, ay)`, kernel support `w`,
+/// written in place (a `Stencil` is 148 bytes: returning pairs of them by value showed up as
+/// `memmove` in the profile). Only the first `w` entries of each array are written and read.
 #[inline]
 fn stencil_on(
     (ax, ay): (Axis, Axis),
@@ -174,8 +176,8 @@ fn stencil_on(
     w: usize,
     c: Component,
     p: [f64; 2],
-) -> Stencil {
-    let mut st = Stencil::default();
+    st: &mut Stencil,
+) {
     let (i0, rx) = stencil_start((p[0] - ax.origin) / ax.h, w);
     let (j0, ry) = stencil_start((p[1] - ay.origin) / ay.h, w);
     let x_is_normal = c == Component::U;
@@ -188,7 +190,6 @@ fn stencil_on(
     } else {
         (ay.map(j0) - ay.lo) as u32
     };
-    st
 }
 
 impl TransferGrid {
@@ -270,21 +271,23 @@ impl TransferGrid {
 
     /// The stencil of a point for a component (storage indices include the ghost offset).
     pub fn stencil(&self, kernel: &dyn Kernel, c: Component, p: [f64; 2]) -> Stencil {
-        stencil_on(self.axes(c), kernel, kernel.support(), c, p)
+        let mut st = Stencil::default();
+        stencil_on(self.axes(c), kernel, kernel.support(), c, p, &mut st);
+        st
     }
 
-    /// The u and v stencils of one point.
+    /// The u and v stencils of one point, into `out`.
     #[inline]
     fn stencil_pair(
         axes: &[(Axis, Axis); 2],
         kernel: &dyn Kernel,
         w: usize,
         p: [f64; 2],
-    ) -> [Stencil; 2] {
-        [
-            stencil_on(axes[0], kernel, w, Component::U, p),
-            stencil_on(axes[1], kernel, w, Component::V, p),
-        ]
+        out: &mut [Stencil; 2],
+    ) {
+        let [su, sv] = out;
+        stencil_on(axes[0], kernel, w, Component::U, p, su);
+        stencil_on(axes[1], kernel, w, Component::V, p, sv);
     }
 
     /// `out[k] = (J u)(X_k)`: the velocity at each point (parallel over points).
@@ -305,10 +308,13 @@ impl TransferGrid {
             .par_iter()
             .zip(out.par_iter_mut())
             .with_min_len(64)
-            .for_each(|(p, o)| {
-                let [su, sv] = Self::stencil_pair(&axes, kernel, w, *p);
-                *o = [gather(&su, &u, w), gather(&sv, &v, w)];
-            });
+            .for_each_init(
+                || [Stencil::default(); 2],
+                |st, (p, o)| {
+                    Self::stencil_pair(&axes, kernel, w, *p, st);
+                    *o = [gather(&st[0], &u, w), gather(&st[1], &v, w)];
+                },
+            );
     }
 
     /// The u and v stencils of each point, for points used more than once in a step (the
@@ -324,7 +330,7 @@ impl TransferGrid {
         out.par_iter_mut()
             .zip(points.par_iter())
             .with_min_len(64)
-            .for_each(|(s, p)| *s = Self::stencil_pair(&axes, kernel, w, *p));
+            .for_each(|(s, p)| Self::stencil_pair(&axes, kernel, w, *p, s));
     }
 
     /// [`Self::interpolate`] at points whose stencils [`Self::stencils_into`] made (same
