@@ -352,21 +352,50 @@ impl Level {
                 .map(row_kernel)
                 .fold(0.0, f64::max)
         };
-        for b in self.bnd.iter().flatten() {
-            let v = if b.active {
-                let s: f64 = b.nb.iter().map(|&(r, c, w)| w * x[[r, c]]).sum();
-                rhs[[b.r, b.c]] - (b.d * x[[b.r, b.c]] - s)
-            } else {
-                0.0
-            };
-            res[[b.r, b.c]] = v;
-            m = m.max(v.abs());
-        }
+        m = m.max(self.boundary_residual(x, rhs, res));
         if want_norm {
             m
         } else {
             0.0
         }
+    }
+
+    /// `res = rhs − A x` at the boundary positions (0 on fixed ones); returns their max |res|.
+    fn boundary_residual(
+        &self,
+        x: ArrayView2<f64>,
+        rhs: ArrayView2<f64>,
+        mut res: ArrayViewMut2<f64>,
+    ) -> f64 {
+        let mut m = 0.0f64;
+        let flat = (x.as_slice(), rhs.as_slice());
+        if let ((Some(xs), Some(rs)), true) = (flat, res.is_standard_layout()) {
+            // Flat indices, as in the smoother's boundary sweep: the 2-D indexing per
+            // neighbour was a third of the residual's time at 32×128. Same sums, same order.
+            let os = res.as_slice_mut().expect("standard layout");
+            for b in self.bnd.iter().flatten() {
+                let v = if b.active {
+                    let s: f64 = b.nbp.iter().map(|&(q, w)| w * xs[q]).sum();
+                    rs[b.p] - (b.d * xs[b.p] - s)
+                } else {
+                    0.0
+                };
+                os[b.p] = v;
+                m = m.max(v.abs());
+            }
+        } else {
+            for b in self.bnd.iter().flatten() {
+                let v = if b.active {
+                    let s: f64 = b.nb.iter().map(|&(r, c, w)| w * x[[r, c]]).sum();
+                    rhs[[b.r, b.c]] - (b.d * x[[b.r, b.c]] - s)
+                } else {
+                    0.0
+                };
+                res[[b.r, b.c]] = v;
+                m = m.max(v.abs());
+            }
+        }
+        m
     }
 
     /// `out = A x` (0 on fixed positions), any layout; not a hot path.
