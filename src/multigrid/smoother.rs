@@ -10,20 +10,16 @@ use super::level::Level;
 use ndarray::{s, Array2, ArrayView1, ArrayView2, ArrayViewMut1, ArrayViewMut2, Axis};
 use rayon::prelude::*;
 
-/// Positions per block of the vectorised row update (the stack buffer's length).
-const BLOCK: usize = 256;
-
-/// Update positions `first, first + 2, …` (array columns) `< end` of one row; `t` is
-/// scratch (the caller's, so that it is not zeroed per row).
+/// Update positions `first, first + 2, …` (array columns) `< end` of one row.
 ///
-/// A stride-2 loop does not vectorise, so each block of the row is first evaluated at EVERY
-/// position into a stack buffer (contiguous, SIMD; the other colour's values are wasted
-/// work), then only this colour's positions are stored. The update reads only the other
-/// colour, which this pass leaves unchanged, so evaluating before storing is exact.
+/// A plain stride-2 loop. An earlier version evaluated every position of a block into a
+/// stack buffer (contiguous, so it vectorised) and stored only this colour's; on this
+/// SSE2-only build target the two-wide SIMD did twice the arithmetic for the same number of
+/// instructions plus the copy-out, and measured 5–10 % slower over the pressure solve
+/// (docs/benchmarks.md, 2026-12-19). Same expression per position: identical results.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn gs_row(
-    t: &mut [f64; BLOCK],
     x: &mut [f64],
     dn: &[f64],
     up: &[f64],
@@ -34,24 +30,11 @@ fn gs_row(
     cy: f64,
     inv_d: f64,
 ) {
-    let mut a = first;
-    while a < end {
-        let n = (end - a).min(BLOCK);
-        {
-            let xl = &x[a - 1..a - 1 + n];
-            let xr = &x[a + 1..a + 1 + n];
-            let (d, u, bb) = (&dn[a..a + n], &up[a..a + n], &b[a..a + n]);
-            let t = &mut t[..n];
-            for k in 0..n {
-                t[k] = (bb[k] + cx * (xl[k] + xr[k]) + cy * (d[k] + u[k])) * inv_d;
-            }
-        }
-        let xs = &mut x[a..a + n];
-        for k in (0..n).step_by(2) {
-            xs[k] = t[k];
-        }
-        // Blocks are even-sized, so `a` stays on this colour.
-        a += n;
+    // The update reads only the other colour, which this pass leaves unchanged.
+    let mut k = first;
+    while k < end {
+        x[k] = (b[k] + cx * (x[k - 1] + x[k + 1]) + cy * (dn[k] + up[k])) * inv_d;
+        k += 2;
     }
 }
 
@@ -89,7 +72,6 @@ fn sweep_rows(
     let (cx, cy, inv_d) = (lv.cx, lv.cy, lv.inv_d0);
     // First interior position i ≥ 1 with (i + j) % 2 == colour, as an array column.
     let first_col = |r: usize| if r % 2 == colour { 2 } else { 3 };
-    let mut t = [0.0f64; BLOCK];
     if let Some(all) = x.as_slice_mut() {
         // Standard layout: split one slice instead of slicing views per row (measured
         // ~20% of the sweep time in ndarray's slice machinery).
@@ -106,18 +88,7 @@ fn sweep_rows(
             let b = rhs.row(r);
             let b = b.as_slice().expect("contiguous rows");
             // Vertical neighbours hold the other colour, which this pass does not change.
-            gs_row(
-                &mut t,
-                row,
-                &dn[..w],
-                up,
-                b,
-                first_col(r),
-                nx,
-                cx,
-                cy,
-                inv_d,
-            );
+            gs_row(row, &dn[..w], up, b, first_col(r), nx, cx, cy, inv_d);
         }
         return;
     }
@@ -140,7 +111,7 @@ fn sweep_rows(
             }
             (true, true) => (below_s, sl(x.row_mut(l)), above_s),
         };
-        gs_row(&mut t, row, dn, up, b, first_col(r), nx, cx, cy, inv_d);
+        gs_row(row, dn, up, b, first_col(r), nx, cx, cy, inv_d);
     }
 }
 
@@ -218,7 +189,6 @@ fn sweep_boundary(lv: &Level, mut x: ArrayViewMut2<f64>, rhs: ArrayView2<f64>, c
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn update_row(
-    t: &mut [f64; BLOCK],
     lv: &Level,
     all: &mut [f64],
     l: usize,
@@ -237,18 +207,7 @@ fn update_row(
         &before[(l - 1) * w..]
     };
     let up = if l + 1 == rows { above } else { &after[..w] };
-    gs_row(
-        t,
-        row,
-        &dn[..w],
-        up,
-        b,
-        first,
-        lv.nx,
-        lv.cx,
-        lv.cy,
-        lv.inv_d0,
-    );
+    gs_row(row, &dn[..w], up, b, first, lv.nx, lv.cx, lv.cy, lv.inv_d0);
 }
 
 /// Both colours of the interior rows of one chunk in a single pass: red of row `r`, then
@@ -270,22 +229,11 @@ fn fused_chunk(
     let r_hi = (base + rows).min(lv.ny);
     let first = |r: usize, colour: usize| if r % 2 == colour { 2 } else { 3 };
     let last = base + rows - 1;
-    let mut t = [0.0f64; BLOCK];
-    // Updates the points of `colour` on row `r` (`t` is the row buffer `update_row` reuses).
-    let mut update = |all: &mut [f64], r: usize, colour: usize| {
+    // Updates the points of `colour` on row `r`.
+    let update = |all: &mut [f64], r: usize, colour: usize| {
         let b = rhs.row(r);
         let b = b.as_slice().expect("contiguous rows");
-        update_row(
-            &mut t,
-            lv,
-            all,
-            r - base,
-            rows,
-            below,
-            above,
-            b,
-            first(r, colour),
-        );
+        update_row(lv, all, r - base, rows, below, above, b, first(r, colour));
     };
     for r in r_lo..r_hi {
         update(all, r, 0);
@@ -352,7 +300,6 @@ fn fused_sweep(lv: &Level, all: &mut [f64], rhs: ArrayView2<f64>, halo: &mut Arr
     }
     // Phase 2: black on the chunk-edge interior rows (few rows: sequential).
     let first_black = |r: usize| if r % 2 == 1 { 2 } else { 3 };
-    let mut t = [0.0f64; BLOCK];
     for k in 0..nchunks {
         let start = k * len;
         let end = (start + len).min(nrows);
@@ -361,7 +308,7 @@ fn fused_sweep(lv: &Level, all: &mut [f64], rhs: ArrayView2<f64>, halo: &mut Arr
             if (2..ny).contains(&r) && !(n == 1 && r == start) {
                 let b = rhs.row(r);
                 let b = b.as_slice().expect("contiguous rows");
-                update_row(&mut t, lv, all, r, nrows, &[], &[], b, first_black(r));
+                update_row(lv, all, r, nrows, &[], &[], b, first_black(r));
             }
         }
     }
