@@ -77,6 +77,8 @@ pub struct FluidSolver {
     star: StaggeredVelocity,
     rhs: StaggeredVelocity,
     res: StaggeredVelocity,
+    /// The Helmholtz solve's scratch; before it, in `explicit_terms`, the upwind
+    /// convection's fluxes between memory rows (nothing is kept across the phases).
     corr: StaggeredVelocity,
     /// Boundary data at n + 1 with the slip-corrected tangential velocities.
     bc_star: BoundaryConditions,
