@@ -322,19 +322,21 @@ impl Level {
                 &up.as_slice().expect("contiguous rows")[2..nx],
                 &b.as_slice().expect("contiguous rows")[2..nx],
             );
-            for ((((o, w), dn), up), b) in o[2..nx]
-                .iter_mut()
-                .zip(xs[1..].windows(3))
-                .zip(dn)
-                .zip(up)
-                .zip(b)
-            {
-                *o = b - (d0 * w[1] - cx * (w[0] + w[2]) - cy * (dn + up));
+            // Equal-length slices and the coefficients as the closure's own copies: with
+            // `windows(3)` and the captured references the loop stayed scalar and reloaded
+            // the coefficients per position. Same expression, so the same values.
+            let (d0, cx, cy) = (d0, cx, cy);
+            let n = nx - 2;
+            // `o` is the row's interior from here on.
+            let (o, xl, xc, xr) = (&mut o[2..nx], &xs[1..nx - 1], &xs[2..nx], &xs[3..nx + 1]);
+            let (dn, up, b) = (&dn[..n], &up[..n], &b[..n]);
+            for k in 0..n {
+                o[k] = b[k] - (d0 * xc[k] - cx * (xl[k] + xr[k]) - cy * (dn[k] + up[k]));
             }
             // Separate pass over the (cached) row: a max folded into the loop above is a
             // serial dependency chain that keeps it from vectorising.
             if want_norm {
-                max_abs(&o[2..nx])
+                max_abs(o)
             } else {
                 0.0
             }
