@@ -368,9 +368,10 @@ fn a_centerline_whose_ends_line_up_runs_in_the_periodic_box() {
     );
     let r = &v.regions;
     let near = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 0.07 && (a[1] - b[1]).abs() < 0.07;
-    assert!(near(r.up.rect.y, [13.0, 14.0]), "{:?}", r.up);
-    assert!(near(r.dw.rect.y, [2.0, 3.0]), "{:?}", r.dw);
-    assert!((r.up.half_width - 0.85).abs() < 1e-6, "{:?}", r.up);
+    // The regions keep the stencils' reach (2h = 0.25 cm) from the artery's ends.
+    assert!(near(r.up.rect.y, [13.25, 14.0]), "{:?}", r.up);
+    assert!(near(r.dw.rect.y, [2.0, 2.75]), "{:?}", r.dw);
+    assert!((r.up.half_width - (0.85 - 0.25)).abs() < 1e-6, "{:?}", r.up);
     let out = dir.path().join("run");
     std::fs::create_dir(&out).unwrap();
     let opts = RunOptions {

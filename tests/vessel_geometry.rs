@@ -250,11 +250,17 @@ fn regions_sit_in_the_lumen_clear_of_the_walls() {
             assert!(x < spec.wall_x(Side::Left, y) || x > spec.wall_x(Side::Right, y));
             assert!(rect.x[0] >= -2.0 && rect.x[1] <= 2.0);
         }
-        // Driving regions span their bridges and carry the parabolic profile of the lumen.
-        assert_eq!(r.up.rect.y, [13.0, 14.0]);
-        assert_eq!(r.dw.rect.y, [2.0, 3.0]);
-        assert!((r.up.half_width - 0.925).abs() < 1e-12 && (r.dw.half_width - 0.78).abs() < 1e-12);
-        assert!((r.up.profile(0.0) - 1.0).abs() < 1e-15 && r.up.profile(0.925).abs() < 1e-12);
+        // Driving regions span their bridges but the stencils' reach (2h) next to the artery,
+        // and carry a parabolic profile that vanishes 2h from the bridges (RegionSpec::
+        // kernel_reach_cells): no wall point takes its velocity from a face driven to a speed.
+        let reach = 2.0 * H;
+        assert!((r.up.rect.y[0] - (13.0 + reach)).abs() < 1e-12 && r.up.rect.y[1] == 14.0);
+        assert!(r.dw.rect.y[0] == 2.0 && (r.dw.rect.y[1] - (3.0 - reach)).abs() < 1e-12);
+        assert!((r.up.half_width - (0.925 - reach)).abs() < 1e-12);
+        assert!((r.dw.half_width - (0.78 - reach)).abs() < 1e-12);
+        let edge = 0.925 - reach;
+        assert!((r.up.profile(0.0) - 1.0).abs() < 1e-15 && r.up.profile(edge).abs() < 1e-12);
+        assert_eq!(r.up.profile(0.925 - 0.5 * reach), 0.0);
         assert!((r.dw.flux(r.dw.center_velocity(16.1)) - 16.1).abs() < 1e-12);
         assert_eq!(r.mid_cross_section_y(), 8.0);
     }

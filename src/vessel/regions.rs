@@ -97,6 +97,9 @@ impl CrossSection {
     }
 }
 
+fn d_kernel_reach_cells() -> f64 {
+    2.0
+}
 fn d_clearance_cells() -> f64 {
     0.0
 }
@@ -123,6 +126,13 @@ pub struct RegionSpec {
     /// Gap between a driving region and the bridge walls, in mesh widths h.
     #[serde(default = "d_clearance_cells")]
     pub wall_clearance_cells: f64,
+    /// How far the walls' stencils reach, in mesh widths h (2: the 4-point kernels). In the
+    /// periodic box a driving region starts this far from the artery's end, and its profile
+    /// vanishes this far from the bridges, so that no wall point takes its velocity from faces
+    /// driven to a nonzero speed: a driven face ignores the wall's force, so such a point is
+    /// carried along the wall at the pump's speed (measured: docs/ib.md §8).
+    #[serde(default = "d_kernel_reach_cells")]
+    pub kernel_reach_cells: f64,
     /// Half-length in y of the probe rectangles, centred on the mid cross-section.
     #[serde(default = "d_probe_half_length")]
     pub probe_half_length: f64,
@@ -143,12 +153,13 @@ pub struct RegionSpec {
 impl RegionSpec {
     /// Every key in range (and the mesh width h); errors name the key.
     pub fn validate(&self, h: f64) -> Result<(), VesselError> {
-        if !(self.wall_clearance_cells.is_finite() && self.wall_clearance_cells >= 0.0) {
-            return Err(region_error(
-                "wall_clearance_cells",
-                self.wall_clearance_cells,
-                "must be finite and ≥ 0",
-            ));
+        for (key, v) in [
+            ("wall_clearance_cells", self.wall_clearance_cells),
+            ("kernel_reach_cells", self.kernel_reach_cells),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(region_error(key, v, "must be finite and ≥ 0"));
+            }
         }
         for (key, v) in [
             ("h", h),
@@ -169,6 +180,7 @@ impl Default for RegionSpec {
     fn default() -> Self {
         Self {
             wall_clearance_cells: d_clearance_cells(),
+            kernel_reach_cells: d_kernel_reach_cells(),
             probe_half_length: d_probe_half_length(),
             probe_in_half_width: d_probe_in_half_width(),
             probe_clearance: d_probe_clearance(),
@@ -248,38 +260,52 @@ fn end_regions(
     h: f64,
 ) -> Result<(DrivingRegion, DrivingRegion), VesselError> {
     let gap = rs.wall_clearance_cells * h;
-    let driving = |y0: f64, y1: f64, name: &str| -> Result<DrivingRegion, VesselError> {
-        let cs = CrossSection::at(spec, 0.5 * (y0 + y1));
-        let half = cs.half_width() - gap;
-        if half < h {
-            return Err(region_error(
-                "wall_clearance_cells",
-                rs.wall_clearance_cells,
-                format!(
-                    "leaves no room for {name} in a lumen of half-width {}",
-                    cs.half_width()
-                ),
-            ));
-        }
-        Ok(DrivingRegion {
-            rect: Rect {
-                x: [cs.center() - half, cs.center() + half],
-                y: [y0, y1],
-            },
-            x_center: cs.center(),
-            half_width: cs.half_width(),
-        })
-    };
+    // The profile's half-width: the lumen less the stencils' reach (driven regions only).
+    let driving =
+        |y0: f64, y1: f64, name: &str, reach: f64| -> Result<DrivingRegion, VesselError> {
+            let cs = CrossSection::at(spec, 0.5 * (y0 + y1));
+            let half = cs.half_width() - gap;
+            if half < h {
+                return Err(region_error(
+                    "wall_clearance_cells",
+                    rs.wall_clearance_cells,
+                    format!(
+                        "leaves no room for {name} in a lumen of half-width {}",
+                        cs.half_width()
+                    ),
+                ));
+            }
+            if cs.half_width() - reach < h {
+                return Err(region_error(
+                    "kernel_reach_cells",
+                    rs.kernel_reach_cells,
+                    format!(
+                        "leaves no room for {name}'s profile in a lumen of half-width {}",
+                        cs.half_width()
+                    ),
+                ));
+            }
+            Ok(DrivingRegion {
+                rect: Rect {
+                    x: [cs.center() - half, cs.center() + half],
+                    y: [y0, y1],
+                },
+                x_center: cs.center(),
+                half_width: cs.half_width() - reach,
+            })
+        };
     let top = spec.artery_top_y;
     let bottom = spec.artery_bottom_y;
+    let reach = rs.kernel_reach_cells * h;
+    let clear = reach.min(spec.bridge_length - h);
     Ok(match spec.layout {
         super::VesselLayout::PeriodicBox => (
-            driving(top, top + spec.bridge_length, "Ω_up")?,
-            driving(bottom - spec.bridge_length, bottom, "Ω_dw")?,
+            driving(top + clear, top + spec.bridge_length, "Ω_up", reach)?,
+            driving(bottom - spec.bridge_length, bottom - clear, "Ω_dw", reach)?,
         ),
         super::VesselLayout::Open => (
-            driving(top, spec.domain_length, "the upper anchor")?,
-            driving(0.0, bottom, "the lower anchor")?,
+            driving(top, spec.domain_length, "the upper anchor", 0.0)?,
+            driving(0.0, bottom, "the lower anchor", 0.0)?,
         ),
     })
 }

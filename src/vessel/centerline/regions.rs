@@ -63,9 +63,16 @@ pub fn centerline_regions(
         .into_iter()
         .map(|side| tissue_probe(&frame, &local, side, rs, clearance_ex, h, gap, domain))
         .collect::<Result<Vec<_>, _>>()?;
+    // Driven (periodic box) regions keep the kernel's reach from the artery; the open
+    // layout's anchor lumens are only probes.
+    let clearance = if w.left.closed_periodic_y.is_some() {
+        rs.kernel_reach_cells * h
+    } else {
+        0.0
+    };
     Ok(VesselRegions {
-        up: end_region(&w.ends[0], h),
-        dw: end_region(&w.ends[1], h),
+        up: end_region(&w.ends[0], h, clearance),
+        dw: end_region(&w.ends[1], h, clearance),
         probe_in,
         probe_ex,
         mid: mid_cross_section(w),
@@ -134,13 +141,21 @@ fn tissue_probe(
 }
 
 /// The lumen of an end's bridge (the stiff part of its anchor next to the artery), at least h
-/// long.
-fn end_region(e: &EndPlacement, h: f64) -> DrivingRegion {
+/// long, starting `clearance` beyond the artery's end in the periodic box (`RegionSpec::
+/// kernel_reach_cells`; the open layout's anchor lumens are probes, not driven).
+fn end_region(e: &EndPlacement, h: f64, clearance: f64) -> DrivingRegion {
     let n = e.side.outward();
     let length = e.anchor_length.max(h);
-    let inner = [e.center[0] - length * n[0], e.center[1] - length * n[1]];
     let bridge = e.bridge_length.max(h).min(length);
-    let outer = [inner[0] + bridge * n[0], inner[1] + bridge * n[1]];
+    let clear = clearance.min(bridge - h).max(0.0);
+    let inner = [
+        e.center[0] - (length - clear) * n[0],
+        e.center[1] - (length - clear) * n[1],
+    ];
+    let outer = [
+        inner[0] + (bridge - clear) * n[0],
+        inner[1] + (bridge - clear) * n[1],
+    ];
     let across = [n[1].abs(), n[0].abs()];
     let corner = |s: f64, p: [f64; 2]| {
         [
@@ -155,7 +170,8 @@ fn end_region(e: &EndPlacement, h: f64) -> DrivingRegion {
             y: [a[1].min(b[1]), a[1].max(b[1])],
         },
         x_center: e.center[0],
-        half_width: e.half_width,
+        // The profile vanishes the stencils' reach from the bridges (driven regions only).
+        half_width: (e.half_width - clearance).max(h),
     }
 }
 
