@@ -196,43 +196,48 @@ pub fn womersley_checks(
 /// Both explicit schemes are second order in time on the relaxing membrane (`n²` cells): the
 /// observed order from differences between successive dt lies in [1.8, 2.3].
 pub fn time_order_checks(n: usize) -> Vec<FlowCheck> {
-    let mut out = Vec::new();
-    for scheme in [IbScheme::Midpoint, IbScheme::PaperTwoStep] {
-        let o = membrane_time_order(KernelKind::Peskin4, n, scheme, 1e-3, 0.05);
-        let note = format!(
-            "differences {:.2e}, {:.2e}; {:.2} ms/step at {n}²",
-            o.differences[0],
-            o.differences[1],
-            o.seconds_per_step * 1e3
-        );
-        let name = format!("peskin4: time order ({scheme:?})");
-        out.push(FlowCheck::at_least(&name, o.order, 1.8, note.clone()));
-        out.push(FlowCheck::at_most(name, o.order, 2.3, note));
-    }
-    out
+    [IbScheme::Midpoint, IbScheme::PaperTwoStep]
+        .into_iter()
+        .flat_map(|scheme| {
+            let o = membrane_time_order(KernelKind::Peskin4, n, scheme, 1e-3, 0.05);
+            second_order(
+                format!("peskin4: time order ({scheme:?})"),
+                &o,
+                &format!("at {n}²"),
+            )
+        })
+        .collect()
 }
 
 /// The coupled IB Womersley channel is second order in time under either drive: the
 /// observed order from differences between N, 2N and 4N steps per cycle (N at least 100 and
 /// the walls' explicit limit; one cycle from the exact start, `n_across` cells across 4 cm)
-/// lies in [1.8, 2.3]. With the driving
-/// regions this holds because they relax exactly together with the step's other terms
-/// (`src/fluid/relaxation.rs`); a relaxation force computed from uⁿ alone made it first order.
+/// lies in [1.8, 2.3]. With the driving regions this holds because they relax exactly
+/// together with the step's other terms (`src/fluid/relaxation.rs`); a relaxation force
+/// computed from uⁿ alone made it first order.
 pub fn womersley_time_order_checks(n_across: usize) -> Vec<FlowCheck> {
-    let mut out = Vec::new();
-    for drive in [WomersleyDrive::BodyForce, WomersleyDrive::DrivingRegions] {
-        let o = womersley_ib_time_order(KernelKind::Peskin4, n_across, drive, 100);
-        let note = format!(
-            "relative differences {:.2e}, {:.2e}; {:.2} ms/step",
-            o.differences[0],
-            o.differences[1],
-            o.seconds_per_step * 1e3
-        );
-        let name = format!("peskin4: Womersley IB ({drive:?}) time order");
-        out.push(FlowCheck::at_least(&name, o.order, 1.8, note.clone()));
-        out.push(FlowCheck::at_most(name, o.order, 2.3, note));
-    }
-    out
+    [WomersleyDrive::BodyForce, WomersleyDrive::DrivingRegions]
+        .into_iter()
+        .flat_map(|drive| {
+            let o = womersley_ib_time_order(KernelKind::Peskin4, n_across, drive, 100);
+            let name = format!("peskin4: Womersley IB ({drive:?}) time order");
+            second_order(name, &o, "relative, in the channel")
+        })
+        .collect()
+}
+
+/// An observed order in [1.8, 2.3], with the differences it came from in the note.
+fn second_order(name: String, o: &TimeOrder, what: &str) -> [FlowCheck; 2] {
+    let note = format!(
+        "differences {:.2e}, {:.2e} ({what}); {:.2} ms/step",
+        o.differences[0],
+        o.differences[1],
+        o.seconds_per_step * 1e3
+    );
+    [
+        FlowCheck::at_least(&name, o.order, 1.8, note.clone()),
+        FlowCheck::at_most(name, o.order, 2.3, note),
+    ]
 }
 
 /// A massive wall oscillates at the two-mass frequency with the fluid's added mass (and
