@@ -19,9 +19,12 @@
 //! deviation is `a/λ` at any Δt, the same as the continuous equation's quasi-steady `a/λ`;
 //! for λΔt → 0, `φ₁ → 1 − λΔt/2` and the update is the time-centred relaxation.
 //!
-//! The implicit half of a Crank–Nicolson viscosity acts after this, unrelaxed: inside a
-//! driving region it moves `u*` by `Δt ν ∇²u*/2`, two orders below the pressure-gradient
-//! term this treatment removes.
+//! The implicit half of a Crank–Nicolson viscosity is solved after this; its contribution at a
+//! relaxed face is scaled by φ₁ afterwards ([`Relaxation::relax_implicit_part`]; left alone it
+//! kept the face `Δt ν ∇²u/2` off its target, first order in Δt: the IB Womersley channel's
+//! order was 0.96 with it, 2.2 without). What stays first order, with a small constant, is
+//! the neighbours' view of that part, and the projection's correction of the relaxed faces
+//! (docs/ib.md §8: the slow pressure mode, λΔt² seconds).
 
 use super::component::ComponentFrame;
 use crate::grid::{Grid, StaggeredVelocity};
