@@ -30,13 +30,22 @@ use super::component::ComponentFrame;
 use crate::grid::{Grid, StaggeredVelocity};
 
 /// One relaxed face: its `[row, column]` in the component's storage, the target at the
-/// step's effective time, `1 − E` and `φ₁`.
+/// step's effective time, `1 − E` and `φ₁`, and whether the step solves for it (set by
+/// [`Relaxation::apply`]: a face the boundary prescribes is left to the boundary).
 #[derive(Clone, Copy, Debug)]
 struct RelaxedFace {
     at: [usize; 2],
     target: f64,
     decay: f64,
     phi1: f64,
+    free: bool,
+}
+
+impl RelaxedFace {
+    /// Index in the component's flat storage (rows of `width`).
+    fn index(&self, width: usize) -> usize {
+        self.at[0] * width + self.at[1]
+    }
 }
 
 /// The relaxed faces of the next step, per velocity component (filled by the scenario before
@@ -57,10 +66,6 @@ impl Relaxation {
         }
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.faces.iter().all(Vec::is_empty)
-    }
-
     /// Adds the face `at` of component `comp` (0: u, 1: v), relaxing towards `target` with
     /// `decay = 1 − e^{−λΔt}` and `phi1 = (1 − e^{−λΔt})/(λΔt)`.
     pub fn push(&mut self, comp: usize, at: [usize; 2], target: f64, decay: f64, phi1: f64) {
@@ -69,6 +74,7 @@ impl Relaxation {
             target,
             decay,
             phi1,
+            free: true,
         });
     }
 
@@ -88,13 +94,13 @@ impl Relaxation {
     ) {
         let force = &mut self.force[comp];
         force.clear();
-        for face in &self.faces[comp] {
+        for face in &mut self.faces[comp] {
             let [r, q] = face.at;
             // Storage [r, q] is the frame's face q − 1 of row r − 1 for u, transposed for v.
             let (i, j) = if comp == 0 { (q, r) } else { (r, q) };
-            let free = frame.is_none_or(|f| f.is_free(i - 1, j - 1));
-            let k = r * width + q;
-            if !free {
+            face.free = frame.is_none_or(|f| f.is_free(i - 1, j - 1));
+            let k = face.index(width);
+            if !face.free {
                 force.push(0.0);
                 continue;
             }
@@ -110,7 +116,7 @@ impl Relaxation {
     /// one more of the step's other terms and relaxes with them (scaled by φ₁), so that in
     /// the stiff limit the face does not sit `Δt ν ∇²u/2` off its target (first order in Δt).
     /// The neighbours solved against the unscaled value: an O(Δt²) change per step next to
-    /// the region, times νΔt/h².
+    /// the region, times νΔt/h². Faces the boundary prescribes (as `apply` found) are kept.
     pub(super) fn relax_implicit_part(
         &mut self,
         comp: usize,
@@ -119,8 +125,10 @@ impl Relaxation {
         star: &mut [f64],
         rho_over_dt: f64,
     ) {
-        for (face, f) in self.faces[comp].iter().zip(self.force[comp].iter_mut()) {
-            let k = face.at[0] * width + face.at[1];
+        // One force per face, prescribed ones included: pair them before skipping those.
+        let pairs = self.faces[comp].iter().zip(self.force[comp].iter_mut());
+        for (face, f) in pairs.filter(|(face, _)| face.free) {
+            let k = face.index(width);
             let implicit = star[k] - rhs[k];
             let relaxed = rhs[k] + implicit * face.phi1;
             *f += rho_over_dt * (relaxed - star[k]);
@@ -193,5 +201,26 @@ mod tests {
         let mut rhs = [0.0, 0.0, 0.0, 1.0 + dt * acc];
         relax.apply(1, None, 2, &[0.0, 0.0, 0.0, 1.0], &mut rhs, 1.05 / dt);
         assert!((rhs[3] - (5.0 + acc / lambda)).abs() < 1e-12, "{}", rhs[3]);
+    }
+
+    /// A face the boundary prescribes keeps its value through both passes (a region reaching
+    /// a wall side): here the west side's u-face of a walled box.
+    #[test]
+    fn a_prescribed_face_is_left_to_the_boundary() {
+        let grid = Grid::new([0.0, 1.0], [0.0, 1.0], [4, 4], [false, false]);
+        let bc = crate::grid::BoundaryConditions::all_walls(4, 4);
+        let frame = ComponentFrame::u(&grid, &bc);
+        let width = grid.nx + 3;
+        let mut relax = Relaxation::default();
+        // u-face i = 0 (column 1) of row j = 1 (row 2): on the west wall; i = 2 is interior.
+        relax.push(0, [2, 1], 5.0, 1.0, 0.0);
+        relax.push(0, [2, 3], 5.0, 1.0, 0.0);
+        let un = vec![0.0; width * (grid.ny + 2)];
+        let mut rhs = vec![0.25; un.len()];
+        relax.apply(0, Some(&frame), width, &un, &mut rhs, 1.0);
+        assert_eq!((rhs[2 * width + 1], rhs[2 * width + 3]), (0.25, 5.0));
+        let mut star = vec![0.75; un.len()];
+        relax.relax_implicit_part(0, width, &rhs, &mut star, 1.0);
+        assert_eq!((star[2 * width + 1], star[2 * width + 3]), (0.75, 5.0));
     }
 }
