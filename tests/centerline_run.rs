@@ -528,3 +528,19 @@ fn check_refuses_a_centerline_whose_ends_do_not_line_up_with_exit_2() {
         "{e}"
     );
 }
+
+#[test]
+fn a_kernel_reach_wider_than_the_end_lumen_is_an_error_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = bump_csv(dir.path());
+    let sets = vec![
+        format!("vessel.centerline=\"{csv}\""),
+        "regions.kernel_reach_cells=7".into(),
+    ];
+    let loaded = load_scene(Path::new(BOX), &sets).unwrap();
+    let e = Model::from_scene(&loaded)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(e.contains("regions.kernel_reach_cells"), "{e}");
+}

@@ -71,8 +71,8 @@ pub fn centerline_regions(
         0.0
     };
     Ok(VesselRegions {
-        up: end_region(&w.ends[0], h, clearance),
-        dw: end_region(&w.ends[1], h, clearance),
+        up: end_region(&w.ends[0], h, clearance, rs)?,
+        dw: end_region(&w.ends[1], h, clearance, rs)?,
         probe_in,
         probe_ex,
         mid: mid_cross_section(w),
@@ -143,7 +143,22 @@ fn tissue_probe(
 /// The lumen of an end's bridge (the stiff part of its anchor next to the artery), at least h
 /// long, starting `clearance` beyond the artery's end in the periodic box (`RegionSpec::
 /// kernel_reach_cells`; the open layout's anchor lumens are probes, not driven).
-fn end_region(e: &EndPlacement, h: f64, clearance: f64) -> DrivingRegion {
+fn end_region(
+    e: &EndPlacement,
+    h: f64,
+    clearance: f64,
+    rs: &RegionSpec,
+) -> Result<DrivingRegion, VesselError> {
+    if e.half_width - clearance < h {
+        return Err(region_error(
+            "kernel_reach_cells",
+            rs.kernel_reach_cells,
+            format!(
+                "leaves no room for a driving region's profile in an end lumen of half-width {}",
+                e.half_width
+            ),
+        ));
+    }
     let n = e.side.outward();
     let length = e.anchor_length.max(h);
     let bridge = e.bridge_length.max(h).min(length);
@@ -164,15 +179,15 @@ fn end_region(e: &EndPlacement, h: f64, clearance: f64) -> DrivingRegion {
         ]
     };
     let (a, b) = (corner(-1.0, inner), corner(1.0, outer));
-    DrivingRegion {
+    Ok(DrivingRegion {
         rect: Rect {
             x: [a[0].min(b[0]), a[0].max(b[0])],
             y: [a[1].min(b[1]), a[1].max(b[1])],
         },
         x_center: e.center[0],
         // The profile vanishes the stencils' reach from the bridges (driven regions only).
-        half_width: (e.half_width - clearance).max(h),
-    }
+        half_width: e.half_width - clearance,
+    })
 }
 
 /// The walls' first crossings of y = mid.y within their arterial segments.
