@@ -538,9 +538,9 @@ fn a_kernel_reach_wider_than_the_end_lumen_is_an_error_naming_the_key() {
         "regions.kernel_reach_cells=7".into(),
     ];
     let loaded = load_scene(Path::new(BOX), &sets).unwrap();
-    let e = Model::from_scene(&loaded)
-        .err()
-        .expect("refused")
-        .to_string();
+    let Err(e) = Model::from_scene(&loaded) else {
+        panic!("a reach wider than the lumen was accepted");
+    };
+    let e = e.to_string();
     assert!(e.contains("regions.kernel_reach_cells"), "{e}");
 }
