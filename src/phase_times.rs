@@ -66,7 +66,7 @@ impl Phase {
             Phase::PressureSolve => "pressure solve",
             Phase::PressureUpdate => "pressure update, history, finite check",
             Phase::Structures => "IB positions, massive points, checks",
-            Phase::AfterStep => "after-step hooks (feedback, outlet models)",
+            Phase::AfterStep => "after-step hooks (feedback, outlet models, pumps' force)",
             Phase::Diagnostics => "blow-up check (max |u|)",
         }
     }

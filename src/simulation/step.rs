@@ -142,7 +142,6 @@ impl<'m> Simulation<'m> {
         self.timer.lap(Phase::Forcing);
         // The coupled step's phases are timed by the IB system and the fluid solver.
         self.last_stats = self.coupled_fluid_step(t, dt)?;
-        self.record_driving_force();
         let converged = self.last_stats.pressure_converged && self.last_stats.helmholtz_converged;
         self.unconverged_streak = if converged {
             0
@@ -150,6 +149,7 @@ impl<'m> Simulation<'m> {
             self.unconverged_streak + 1
         };
         self.timer.begin();
+        self.record_driving_force();
         self.driver.after_step(&self.fluid, t + dt, dt);
         self.step += 1;
         self.timer.lap(Phase::AfterStep);

@@ -62,7 +62,8 @@ pub fn womersley_ib_time_order(
     let mut alpha = None;
     let mut seconds_per_step = 0.0;
     // The walls' springs may need more steps than asked for: start the sequence there.
-    let base = IbChannel::new(kind, n_across, drive, steps).steps_per_cycle;
+    let probe = IbChannel::new(kind, n_across, drive, steps);
+    let base = probe.steps_per_cycle;
     for k in 0..3 {
         let mut case = IbChannel::new(kind, n_across, drive, base << k);
         let a = *alpha.get_or_insert(case.regions.first().map_or(0.0, |r| r.alpha));
@@ -74,18 +75,9 @@ pub fn womersley_ib_time_order(
         seconds_per_step = start.elapsed().as_secs_f64() / case.steps_per_cycle as f64;
         finals.push(case.fluid.vel.clone());
     }
-    // Compared where the validation measures the error: v inside the channel, outside the
-    // kernel's band at the walls and (regions) away from the regions. The fluid outside the
-    // walls is driven only through them and is not part of the problem.
-    let probe = IbChannel::new(kind, n_across, drive, base);
-    let grid = &probe.grid;
-    let margin = kind.kernel().support() as f64 * 0.5 * grid.h();
-    let ly = probe.ly;
-    let in_band = |x: f64, y: f64| {
-        x.abs() < RADIUS - margin
-            && (drive == WomersleyDrive::BodyForce
-                || (y > 2.0 * REGION_HEIGHT && y < ly - 2.0 * REGION_HEIGHT))
-    };
+    // Compared where the validation measures the error (v in the channel's band). The fluid
+    // outside the walls is driven only through them and is not part of the problem.
+    let (grid, in_band) = (&probe.grid, probe.in_band());
     let faces: Vec<[usize; 2]> = (0..grid.ny)
         .flat_map(|j| (0..grid.nx).map(move |i| (i, j)))
         .filter(|&(i, j)| {
@@ -192,15 +184,9 @@ impl IbChannel {
     /// Runs `cycles` cycles: the relative L2 error of each (20 samples a cycle) and the
     /// largest wall displacement |X − Z| seen.
     fn run(&mut self, cycles: usize) -> (Vec<f64>, f64) {
-        let (dt, drive, inner) = (self.dt, self.drive, self.inner);
+        let (dt, inner) = (self.dt, self.inner);
         let mut force = StaggeredVelocity::zeros(&self.grid);
-        let margin = self.kind.kernel().support() as f64 * 0.5 * self.grid.h();
-        let ly = self.ly;
-        let in_band = |x: f64, y: f64| {
-            x.abs() < RADIUS - margin
-                && (drive == WomersleyDrive::BodyForce
-                    || (y > 2.0 * REGION_HEIGHT && y < ly - 2.0 * REGION_HEIGHT))
-        };
+        let in_band = self.in_band();
         let exact_inner = Field(&|x, t| inner.v(x, t));
         let sample_every = (self.steps_per_cycle / 20).max(1);
         let mut error_per_cycle = Vec::new();
@@ -241,6 +227,18 @@ impl IbChannel {
         self.ib
             .step(&mut self.fluid, dt, &self.bc, Some(force))
             .expect("Womersley IB step");
+    }
+
+    /// Where the error is measured: inside the channel outside the kernel's band at the walls
+    /// and, with driving regions, away from them.
+    fn in_band(&self) -> impl Fn(f64, f64) -> bool {
+        let margin = self.kind.kernel().support() as f64 * 0.5 * self.grid.h();
+        let (ly, drive) = (self.ly, self.drive);
+        move |x: f64, y: f64| {
+            x.abs() < RADIUS - margin
+                && (drive == WomersleyDrive::BodyForce
+                    || (y > 2.0 * REGION_HEIGHT && y < ly - 2.0 * REGION_HEIGHT))
+        }
     }
 
     fn max_wall_displacement(&self) -> f64 {
