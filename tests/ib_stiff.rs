@@ -384,6 +384,53 @@ fn implicit_damping_is_stable_far_beyond_the_explicit_limit() {
     }
 }
 
+#[test]
+fn damping_on_the_massive_points_is_stable_where_explicit_damping_blows_up() {
+    // A wall with mass under the penalty method: `stiff` integrates the damping with the
+    // massive points (docs/ib.md §12), so `m_f/c_r` no longer binds; midpoint keeps it
+    // explicit on the massless points. A weak tether, no bending: damping is the only stiff
+    // term (the penalty's fluid side 2√(m_f/K) is ≈ 100× m_f/c_r).
+    let (c_r, k) = (1000.0, 1e4);
+    let coeffs = SegmentCoefficients {
+        target: 10.0,
+        damping: c_r,
+        mass: 1.0,
+        ..Default::default()
+    };
+    let limit = ibvessel::ib::stability::damping_dt(c_r, &ctx());
+    let (binding, reason) = stiff_binding(&coeffs, Some(k));
+    println!("m_f/c_r = {limit:.3e}; stiff binding {binding:.3e} ({reason})");
+    assert!(!reason.contains("damping"), "{reason}");
+    assert!(binding > 30.0 * limit, "{binding} vs {limit}");
+    let explicit = circle_run(
+        IbScheme::Midpoint,
+        coeffs.clone(),
+        Some(k),
+        4.0 * limit,
+        200,
+    );
+    println!("midpoint at 4× m_f/c_r: {}", brief(&explicit));
+    assert!(explicit.error.is_some(), "{}", brief(&explicit));
+    for factor in [4.0, 16.0] {
+        let carried = circle_run(
+            IbScheme::Stiff,
+            coeffs.clone(),
+            Some(k),
+            factor * limit,
+            400,
+        );
+        println!("stiff at {factor}× m_f/c_r: {}", brief(&carried));
+        assert!(bounded(&carried), "{factor}: {}", brief(&carried));
+    }
+    // ½× / 2× of what `check` reports under stiff for this wall (the penalty's fluid side and
+    // the tether combined).
+    let half = circle_run(IbScheme::Stiff, coeffs.clone(), Some(k), 0.5 * binding, 400);
+    let twice = circle_run(IbScheme::Stiff, coeffs, Some(k), 2.0 * binding, 400);
+    println!("½×: {}\n2×: {}", brief(&half), brief(&twice));
+    assert!(bounded(&half), "{}", brief(&half));
+    assert!(twice.error.is_some(), "{}", brief(&twice));
+}
+
 /// A pressurised ring (docs/ib.md §10): R = 0.9 tied by target springs c_s = 7e5 to a
 /// reference of radius 0.87, bending c_b = 40, in the periodic 4 cm box (ρ = 1.05,
 /// μ = 0.04, cosine kernel, ds = h/2), fluid at rest. Returns the mean radius √(A/π) after

@@ -336,7 +336,7 @@ impl IbSystem {
             }
             if let Some(p) = s.penalty.as_mut() {
                 match self.stiff.get(i) {
-                    Some(_) => super::stiff::advance_penalty(p, &s.x_half, dt),
+                    Some(w) => super::stiff::advance_penalty(p, w, &s.x_half, dt),
                     None => p.advance(&s.x_half, dt),
                 }
                 let (sep, k) = p.max_separation_at(&s.curve.x);

@@ -2,12 +2,18 @@
 //! [`super::coupling`] with the wall terms whose explicit limits bind the paper's case
 //! treated implicitly, each at the cost of a local solve.
 //!
-//! - **Massive points** (`M Ÿ = −K (Y − X)`) by the implicit midpoint rule with `X` held at
-//!   `X^{n+½}`: `V^{n+1} = Vⁿ − Δt K (Ȳ − X^{n+½})/M`, `Ȳ = (Yⁿ + Y^{n+1})/2`. Solved for the
-//!   spring force this is the drift–kick–drift of [`PenaltyMass`] with `K` replaced by
-//!   `K_eff = K/(1 + K Δt²/(4M))` per point, so the oscillator conserves its energy at any
-//!   `Δt` (no limit through `M`), the phase error is second order, and the fluid still gets
-//!   exactly the impulse the massive points lose.
+//! - **Massive points and the wall's damping** (`M Ÿ = −K (Y − X) − c_r Ẏ`) by the implicit
+//!   midpoint rule with `X` held at `X^{n+½}`: `M(V^{n+1} − Vⁿ) = −Δt (K (Ȳ − X^{n+½}) + c_r V̄)`,
+//!   `Ȳ = (Yⁿ + Y^{n+1})/2`, `V̄ = (Vⁿ + V^{n+1})/2` ([`midpoint_kick`]). Undamped, this is the
+//!   drift–kick–drift of [`PenaltyMass`] with `K` replaced by `K_eff = K/(1 + K Δt²/(4M))`
+//!   per point: the oscillator conserves its energy at any `Δt` (no limit through `M`), the
+//!   phase error is second order, and the fluid gets exactly the impulse the massive points
+//!   lose. The damping `c_r ∂X/∂t` of Eq. 7 moves from the massless wall points (explicit,
+//!   limited by `m_f/c_r`) onto the massive points that carry the wall's mass: the same model
+//!   as `K → ∞` (the pIB limit, `Y = X`), and the same force on the fluid for the wall's slow
+//!   motion (`K(Y − X) = −M Ÿ − c_r Ẏ`), but now inside a linear, A-stable update, so the
+//!   damping sets no limit either ([`carried_damping`]; docs/ib.md §12). Points without mass
+//!   keep the explicit damping and its limit.
 //! - **Bending** semi-implicitly with a local mobility: a massless wall point moves with the
 //!   fluid the kernel couples it to, whose mass per unit length is `m_f = ρ h/Σφ²`
 //!   ([`super::stability`]). Taking that as the response of the wall to its own force over the
@@ -94,8 +100,11 @@ pub struct StiffWall {
     /// mobility. See [`Self::matrix`] and docs/ib.md §12.
     pub mobility_smoothing: f64,
     c_s: Vec<f64>,
-    /// Damping `c_r` per point (dyn·s/cm³).
+    /// Damping `c_r` per point (dyn·s/cm³) that stays explicit on the massless wall point.
     c_r: Vec<f64>,
+    /// Damping per point carried by the massive point instead ([`carried_damping`]); the
+    /// explicit force added for these points is taken back in [`Self::correct_forces`].
+    mass_damping: Vec<f64>,
     /// Per point: its target spring is a holder's ([`implicit_target_point`]).
     holder: Vec<bool>,
     factored: Option<Factored>,
@@ -104,8 +113,9 @@ pub struct StiffWall {
 }
 
 impl StiffWall {
-    /// The filter for `curve` with assumed mass `m_a` (g/cm²).
-    pub fn new(curve: &Curve, assumed_mass: f64) -> Self {
+    /// The filter for `curve` with assumed mass `m_a` (g/cm²); the damping of points that
+    /// `penalty` gives mass moves onto their massive points ([`carried_damping`]).
+    pub fn new(curve: &Curve, penalty: Option<&PenaltyMass>, assumed_mass: f64) -> Self {
         let c_b = curve.per_point(|c| c.bending);
         let c_b = if c_b.iter().any(|&c| c != 0.0) {
             c_b
@@ -122,7 +132,8 @@ impl StiffWall {
             implicit_damping: false,
             mobility_smoothing: MOBILITY_SMOOTHING,
             c_s: curve.per_point(|c| c.target),
-            c_r: curve.per_point(|c| c.damping),
+            c_r: explicit_damping(curve, penalty),
+            mass_damping: carried_damping(curve, penalty),
             holder: holder_points(curve),
             factored: None,
             buf: vec![0.0; 2 * curve.len()],
@@ -267,12 +278,16 @@ impl StiffWall {
         if let Some(p) = penalty {
             for (k, f) in force.iter_mut().enumerate() {
                 let m = p.mass[k];
-                if m > 0.0 {
-                    let dk = p.k - effective_stiffness(p.k, m, dt);
-                    let (y, x) = (p.y_eval[k], x_half[k]);
-                    f[0] -= dk * (y[0] - x[0]);
-                    f[1] -= dk * (y[1] - x[1]);
+                if m <= 0.0 {
+                    continue;
                 }
+                let c_r = self.mass_damping.get(k).copied().unwrap_or(0.0);
+                // `K (yh − X)` was added; the implicit midpoint's `K (Ȳ − X)` is wanted, with
+                // `Ȳ = yh + (Δt/4) ΔV`; and the explicit `−c_r U` the massive point now carries.
+                let dv = midpoint_kick(p.k, m, c_r, dt, p.y_eval[k], x_half[k], p.vy[k]);
+                let q = 0.25 * p.k * dt;
+                f[0] += q * dv[0] + c_r * xdot[k][0];
+                f[1] += q * dv[1] + c_r * xdot[k][1];
             }
         }
         self.filter(&curve.name, force, dt)
@@ -322,30 +337,97 @@ pub fn explicit_target_limit(curve: &Curve, ctx: &StabilityContext) -> Option<Dt
     })
 }
 
-/// `K_eff = K/(1 + K Δt²/(4M))`: the spring force of the implicit midpoint rule for the
-/// massive point, per unit of `Y^{n+½} − X^{n+½}` with `Y^{n+½} = Yⁿ + (Δt/2)Vⁿ`.
+/// `K_eff = K/(1 + K Δt²/(4M))`: the spring force of the implicit midpoint rule for an
+/// undamped massive point, per unit of `Y^{n+½} − X^{n+½}` with `Y^{n+½} = Yⁿ + (Δt/2)Vⁿ`.
 pub fn effective_stiffness(k: f64, mass: f64, dt: f64) -> f64 {
     k / (1.0 + k * dt * dt / (4.0 * mass))
 }
 
+/// The velocity change `ΔV = V^{n+1} − Vⁿ` of a massive point (mass `m`, spring `k`, damping
+/// `c_r`) by the implicit midpoint rule with `X` held at `x`, from `yh = Yⁿ + (Δt/2)Vⁿ`:
+/// `m ΔV = −Δt (k (yh + (Δt/4)ΔV − x) + c_r (Vⁿ + ΔV/2))`, solved for `ΔV`.
+pub fn midpoint_kick(
+    k: f64,
+    m: f64,
+    c_r: f64,
+    dt: f64,
+    yh: [f64; 2],
+    x: [f64; 2],
+    v: [f64; 2],
+) -> [f64; 2] {
+    let inv = dt / (m + 0.25 * k * dt * dt + 0.5 * c_r * dt);
+    [
+        -inv * (k * (yh[0] - x[0]) + c_r * v[0]),
+        -inv * (k * (yh[1] - x[1]) + c_r * v[1]),
+    ]
+}
+
 /// Advances the massive points from n to n+1 by the implicit midpoint rule with `X` held at
-/// `x_half`: drift–kick–drift with [`effective_stiffness`]; afterwards `y_eval = Y^{n+1}`.
+/// `x_half` ([`midpoint_kick`], with the damping `wall` moved onto them); afterwards
+/// `y_eval = Y^{n+1}`.
 // One index runs over parallel arrays, as in `PenaltyMass::advance`.
 #[allow(clippy::needless_range_loop)]
-pub fn advance_penalty(p: &mut PenaltyMass, x_half: &[[f64; 2]], dt: f64) {
+pub fn advance_penalty(p: &mut PenaltyMass, wall: &StiffWall, x_half: &[[f64; 2]], dt: f64) {
     for k in 0..p.y.len() {
         let m = p.mass[k];
         let (y, v) = (&mut p.y[k], &mut p.vy[k]);
         let yh = [y[0] + 0.5 * dt * v[0], y[1] + 0.5 * dt * v[1]];
         if m > 0.0 {
-            let ke = effective_stiffness(p.k, m, dt);
-            for c in 0..2 {
-                v[c] -= dt * ke * (yh[c] - x_half[k][c]) / m;
-            }
+            let c_r = wall.mass_damping.get(k).copied().unwrap_or(0.0);
+            let dv = midpoint_kick(p.k, m, c_r, dt, yh, x_half[k], *v);
+            *v = [v[0] + dv[0], v[1] + dv[1]];
         }
         *y = [yh[0] + 0.5 * dt * v[0], yh[1] + 0.5 * dt * v[1]];
         p.y_eval[k] = *y;
     }
+}
+
+/// Per point, the damping `c_r` the stiff scheme moves onto the massive point: a point with
+/// mass (under `penalty`) carries its own; empty when none does.
+pub fn carried_damping(curve: &Curve, penalty: Option<&PenaltyMass>) -> Vec<f64> {
+    let Some(p) = penalty else {
+        return Vec::new();
+    };
+    let c_r = curve.per_point(|c| c.damping);
+    let carried: Vec<f64> = c_r
+        .iter()
+        .zip(&p.mass)
+        .map(|(&c, &m)| if m > 0.0 { c } else { 0.0 })
+        .collect();
+    if carried.iter().any(|&c| c > 0.0) {
+        carried
+    } else {
+        Vec::new()
+    }
+}
+
+/// Per point, the damping the stiff scheme leaves explicit on the massless wall point (where
+/// no massive point carries it).
+fn explicit_damping(curve: &Curve, penalty: Option<&PenaltyMass>) -> Vec<f64> {
+    let has_mass = |k: usize| penalty.is_some_and(|p| p.mass[k] > 0.0);
+    let c_r = curve.per_point(|c| c.damping);
+    c_r.iter()
+        .enumerate()
+        .map(|(k, &c)| if has_mass(k) { 0.0 } else { c })
+        .collect()
+}
+
+/// The damping limit `m_f/c_r` that remains under the stiff scheme: that of the points
+/// without mass (`None` when every damped point has a massive point to carry it).
+pub fn explicit_damping_limit(
+    curve: &Curve,
+    penalty: Option<&PenaltyMass>,
+    ctx: &StabilityContext,
+) -> Option<DtLimit> {
+    let cr = explicit_damping(curve, penalty)
+        .into_iter()
+        .fold(0.0, f64::max);
+    (cr > 0.0).then(|| DtLimit {
+        dt: damping_dt(cr, ctx),
+        reason: format!(
+            "wall damping c_r = {cr:.3e} dyn·s/cm³ on points without mass (explicit): dt < m_f/c_r"
+        ),
+    })
 }
 
 /// The penalty spring's limit under the stiff scheme: the massive end is implicit; the
@@ -398,10 +480,8 @@ pub fn stiff_dt_limits(
             let r = format!("stretching T = {t:.3e} dyn/cm: dt < ds √(m_f/T)");
             push(stretching_dt(t, &ctx), r, true, &mut osc);
         }
-        let cr = max(c.per_point(|q| q.damping));
-        if cr > 0.0 {
-            let r = format!("wall damping c_r = {cr:.3e} dyn·s/cm³ (explicit): dt < m_f/c_r");
-            push(damping_dt(cr, &ctx), r, false, &mut osc);
+        if let Some(l) = explicit_damping_limit(c, s.penalty.as_ref(), &ctx) {
+            push(l.dt, l.reason, false, &mut osc);
         }
         if let Some(p) = &s.penalty {
             let l = penalty_fluid_side_limit(p.k, &ctx);
@@ -435,7 +515,7 @@ pub fn walls_for(
     let m_a = StiffWall::kernel_mass(fluid.params.density, fluid.grid.h(), kernel);
     structures
         .iter()
-        .map(|s| StiffWall::new(&s.curve, m_a))
+        .map(|s| StiffWall::new(&s.curve, s.penalty.as_ref(), m_a))
         .collect()
 }
 

@@ -70,6 +70,9 @@ pub struct StructureEffect {
     /// The target springs' limit under the stiff scheme: that of the springs it leaves
     /// explicit (`None` when the curve's only springs are holders', docs/ib.md §12).
     pub stiff_target_limit: Option<DtLimit>,
+    /// The damping's limit under the stiff scheme: that of the damped points without mass,
+    /// whose damping no massive point carries (`None` when there are none).
+    pub stiff_damping_limit: Option<DtLimit>,
     /// The curve: points, spacing, kernel.
     pub detail: String,
     /// The speed the curve's initial strain can drive (cm/s), an upper estimate: the largest
@@ -84,6 +87,9 @@ impl StructureEffect {
             (WallForce::Elastic(f), IbScheme::Stiff) if f.name() == "bending" => None,
             (WallForce::Elastic(f), IbScheme::Stiff) if f.name() == "target" => {
                 self.stiff_target_limit.clone()
+            }
+            (WallForce::Elastic(f), IbScheme::Stiff) if f.name() == "damping" => {
+                self.stiff_damping_limit.clone()
             }
             (WallForce::PenaltyMass(p), IbScheme::Stiff) => Some(
                 crate::ib::stiff::penalty_fluid_side_limit(p.k, &self.context),
@@ -107,6 +113,9 @@ pub fn structure_effects(density: f64, ib: &IbParams, grid: &Grid, s: &Structure
         };
         let tethered = curve.tethered_points().len();
         let stiff_target_limit = crate::ib::stiff::explicit_target_limit(curve, &context);
+        let penalty = PenaltyMass::from_curve(curve, penalty_k);
+        let stiff_damping_limit =
+            crate::ib::stiff::explicit_damping_limit(curve, penalty.as_ref(), &context);
         let detail = format!(
             "{} points{}, ds ≥ {:.3e} cm, {} kernel",
             curve.len(),
@@ -124,7 +133,7 @@ pub fn structure_effects(density: f64, ib: &IbParams, grid: &Grid, s: &Structure
             .collect();
         let fluid_mass = density * kernel.support() as f64 * grid.h();
         let initial_speed = initial_speed(curve, &forces, &context, fluid_mass);
-        if let Some(p) = PenaltyMass::from_curve(curve, penalty_k) {
+        if let Some(p) = penalty {
             forces.push(WallForce::PenaltyMass(p));
         }
         for force in forces {
@@ -135,6 +144,7 @@ pub fn structure_effects(density: f64, ib: &IbParams, grid: &Grid, s: &Structure
                 context,
                 scheme,
                 stiff_target_limit: stiff_target_limit.clone(),
+                stiff_damping_limit: stiff_damping_limit.clone(),
                 detail: detail.clone(),
                 initial_speed,
             }));

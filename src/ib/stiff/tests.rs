@@ -20,10 +20,11 @@ fn oscillator(m: f64, k: f64, dt: f64, steps: usize) -> (f64, f64) {
     let a = 1e-3;
     p.y[0][0] += a;
     let omega = (k / m).sqrt();
+    let wall = StiffWall::new(&c, Some(&p), 1.0);
     let (mut err, mut amp) = (0.0f64, 0.0f64);
     for s in 1..=steps {
         p.predict_half(dt);
-        advance_penalty(&mut p, &c.x, dt);
+        advance_penalty(&mut p, &wall, &c.x, dt);
         let y = p.y[0][0] - c.x[0][0];
         err = err.max((y - a * (omega * s as f64 * dt).cos()).abs() / a);
         amp = amp.max(y.abs() / a);
@@ -45,6 +46,86 @@ fn implicit_massive_point_converges_to_the_exact_oscillator_at_second_order() {
     for w in errs.windows(2) {
         assert!((w[0] / w[1] - 4.0).abs() < 0.2, "order: {errs:?}");
     }
+}
+
+/// `M ÿ = −K y − c_r ẏ` with X fixed, from y = a, ẏ = 0, the damping carried by the massive
+/// point: the largest error against the exact damped solution over `steps` steps.
+fn damped_oscillator(m: f64, k: f64, c_r: f64, dt: f64, steps: usize) -> f64 {
+    let c = Curve::circle("c", [0.0, 0.0], 1.0, 0.5).with_uniform(SegmentCoefficients {
+        mass: m,
+        damping: c_r,
+        ..Default::default()
+    });
+    let mut p = PenaltyMass::from_curve(&c, k).unwrap();
+    let wall = StiffWall::new(&c, Some(&p), 1.0);
+    let a = 1e-3;
+    p.y[0][0] += a;
+    // Underdamped: y = a e^{−ζt}(cos ωt + (ζ/ω) sin ωt), ζ = c_r/(2M), ω² = K/M − ζ².
+    let zeta = c_r / (2.0 * m);
+    let omega = (k / m - zeta * zeta).sqrt();
+    let exact =
+        |t: f64| a * (-zeta * t).exp() * ((omega * t).cos() + zeta / omega * (omega * t).sin());
+    let mut err = 0.0f64;
+    for s in 1..=steps {
+        p.predict_half(dt);
+        advance_penalty(&mut p, &wall, &c.x, dt);
+        let y = p.y[0][0] - c.x[0][0];
+        err = err.max((y - exact(s as f64 * dt)).abs() / a);
+    }
+    err
+}
+
+#[test]
+fn damping_carried_by_the_massive_points_is_second_order_and_stable_at_any_dt() {
+    let (m, k, c_r) = (1.06f64, 1e6, 400.0);
+    let period = std::f64::consts::TAU * (m / k).sqrt();
+    let errs: Vec<f64> = [50, 100, 200]
+        .iter()
+        .map(|&n| damped_oscillator(m, k, c_r, period / n as f64, 2 * n))
+        .collect();
+    println!("damped implicit midpoint errors {errs:?}");
+    assert!(errs[0] < 2e-2, "{errs:?}");
+    for w in errs.windows(2) {
+        assert!((w[0] / w[1] - 4.0).abs() < 0.3, "order: {errs:?}");
+    }
+    // Far beyond 2M/c_r (the explicit damping limit of the massive point) and the
+    // oscillator's: the amplitude only decays.
+    for dt in [10.0 * 2.0 * m / c_r, 1e3 * period] {
+        assert!(damped_oscillator(m, k, c_r, dt, 200) < 1.0 + 1e-9, "{dt}");
+    }
+}
+
+#[test]
+fn damping_moves_to_the_massive_points_and_leaves_the_limit_of_massless_ones() {
+    let c = Curve::circle("c", [0.0, 0.0], 1.0, 0.1);
+    let n = c.len();
+    let half = n / 2;
+    let mut c = c.with_uniform(SegmentCoefficients {
+        mass: 1.0,
+        damping: 500.0,
+        ..Default::default()
+    });
+    // Half the points without mass: their damping stays explicit.
+    let mass = c.mass.as_mut().unwrap();
+    mass[half..].fill(0.0);
+    let p = PenaltyMass::from_curve(&c, 1e6).unwrap();
+    let carried = carried_damping(&c, Some(&p));
+    assert_eq!(carried[..half], vec![500.0; half][..]);
+    assert!(carried[half..].iter().all(|&x| x == 0.0));
+    let ctx = StabilityContext {
+        density: 1.0,
+        h: 0.1,
+        kernel: KernelKind::Peskin4,
+        ds_min: 0.1,
+    };
+    let limit = explicit_damping_limit(&c, Some(&p), &ctx).expect("massless damped points");
+    assert!((limit.dt - damping_dt(500.0, &ctx)).abs() < 1e-15);
+    // Every point massive: no damping limit; no penalty at all: all of it explicit.
+    c.mass.as_mut().unwrap().fill(1.0);
+    let p = PenaltyMass::from_curve(&c, 1e6).unwrap();
+    assert!(explicit_damping_limit(&c, Some(&p), &ctx).is_none());
+    assert!(explicit_damping_limit(&c, None, &ctx).is_some());
+    assert!(carried_damping(&c, None).is_empty());
 }
 
 #[test]
@@ -69,22 +150,35 @@ fn implicit_massive_point_keeps_its_amplitude_far_beyond_the_explicit_limit() {
 
 #[test]
 fn fluid_gets_the_impulse_the_massive_points_lose() {
-    let (m, k, dt) = (1.06, 1e6, 1e-2);
-    let (c, mut p) = massive_point(m, k);
-    p.y[3] = [p.y[3][0] + 1e-3, p.y[3][1] - 2e-3];
-    p.vy[3] = [0.5, 0.1];
-    let mut wall = StiffWall::new(&c, 1.0);
-    p.predict_half(dt);
-    let mut f = vec![[0.0; 2]; c.len()];
-    p.accumulate(&c, &c.x, &c.x, &mut f);
-    let still = vec![[0.0; 2]; c.len()];
-    wall.correct_forces(&c, Some(&p), &c.x, &still, &mut f, dt)
-        .unwrap();
-    let v0 = p.vy[3];
-    advance_penalty(&mut p, &c.x, dt);
-    for d in 0..2 {
-        let lost = m * (v0[d] - p.vy[3][d]);
-        assert!((lost - dt * f[3][d]).abs() < 1e-12 * lost.abs().max(1e-6));
+    // Undamped, all of it; damped, all but the damping's impulse `Δt c_r V̄` (to the tissue).
+    for c_r in [0.0, 300.0] {
+        let (m, k, dt) = (1.06, 1e6, 1e-2);
+        let c = Curve::circle("c", [0.0, 0.0], 1.0, 0.5).with_uniform(SegmentCoefficients {
+            mass: m,
+            damping: c_r,
+            ..Default::default()
+        });
+        let mut p = PenaltyMass::from_curve(&c, k).unwrap();
+        p.y[3] = [p.y[3][0] + 1e-3, p.y[3][1] - 2e-3];
+        p.vy[3] = [0.5, 0.1];
+        let mut wall = StiffWall::new(&c, Some(&p), 1.0);
+        p.predict_half(dt);
+        let mut f = vec![[0.0; 2]; c.len()];
+        p.accumulate(&c, &c.x, &c.x, &mut f);
+        // The explicit damping on the (still) wall points adds nothing here.
+        let still = vec![[0.0; 2]; c.len()];
+        wall.correct_forces(&c, Some(&p), &c.x, &still, &mut f, dt)
+            .unwrap();
+        let v0 = p.vy[3];
+        advance_penalty(&mut p, &wall, &c.x, dt);
+        for d in 0..2 {
+            let lost = m * (v0[d] - p.vy[3][d]) - dt * c_r * 0.5 * (v0[d] + p.vy[3][d]);
+            assert!(
+                (lost - dt * f[3][d]).abs() < 1e-12 * lost.abs().max(1e-6),
+                "c_r = {c_r}: {lost} vs {}",
+                dt * f[3][d]
+            );
+        }
     }
 }
 
@@ -105,7 +199,7 @@ fn bending_filter_keeps_smooth_loads_and_total_force_and_damps_the_saw_tooth() {
     let dt = 1e-4;
     // Open line: loads linear in arclength are in the null space of B.
     let c = bending_curve(false, 41);
-    let mut w = StiffWall::new(&c, 0.02);
+    let mut w = StiffWall::new(&c, None, 0.02);
     let load: Vec<[f64; 2]> = (0..c.len()).map(|k| [3.0 + 0.5 * k as f64, -2.0]).collect();
     let mut f = load.clone();
     w.filter("o", &mut f, dt).unwrap();
@@ -117,7 +211,7 @@ fn bending_filter_keeps_smooth_loads_and_total_force_and_damps_the_saw_tooth() {
     }
     // Closed circle: the saw-tooth is an eigenvector of B, eigenvalue 16 c_b/ds⁴.
     let c = bending_curve(true, 64);
-    let mut w = StiffWall::new(&c, 0.02);
+    let mut w = StiffWall::new(&c, None, 0.02);
     let ds = c.ds[0];
     let saw: Vec<[f64; 2]> = (0..64)
         .map(|k| if k % 2 == 0 { [1.0, 0.5] } else { [-1.0, -0.5] })
@@ -148,7 +242,7 @@ fn bending_filter_keeps_smooth_loads_and_total_force_and_damps_the_saw_tooth() {
     assert!((t0[0] - t1[0]).abs() < 1e-12 && (t0[1] - t1[1]).abs() < 1e-12);
     // With the local mobility, B F is −(bending force) of F read as positions: check
     // (I + βB)F_new = F_old.
-    let mut w = StiffWall::new(&c, 0.02);
+    let mut w = StiffWall::new(&c, None, 0.02);
     w.mobility_smoothing = 0.0;
     let mut f = before.clone();
     w.filter("c", &mut f, dt).unwrap();
@@ -182,7 +276,7 @@ fn holders_springs_are_implicit_and_the_walls_stay_explicit() {
         .with_segments(vec![seg(0..n / 2, true), seg(n / 2..n, false)])
         .unwrap();
     let (dt, m_a) = (5e-5, 0.022);
-    let mut w = StiffWall::new(&c, m_a);
+    let mut w = StiffWall::new(&c, None, m_a);
     let load = vec![[1.0, -2.0]; n];
     let mut f = load.clone();
     w.filter("o", &mut f, dt).unwrap();
@@ -235,7 +329,7 @@ fn implicit_damping_scales_only_the_damping_force() {
     damping.accumulate(&c, &c.x, &u, &mut f);
     let explicit = f.clone();
     let (dt, m_a) = (1e-4, 0.175);
-    let mut w = StiffWall::new(&c, m_a);
+    let mut w = StiffWall::new(&c, None, m_a);
     w.correct_forces(&c, None, &c.x, &u, &mut f, dt).unwrap();
     assert_eq!(f, explicit); // off in the scheme
     w.implicit_damping = true;
