@@ -376,7 +376,7 @@ fn bad_command_lines_are_refused() {
         // Refused only once the model knows its limits, still located at the override.
         (
             "time.dt=0.01",
-            "time.dt = 0.01 s is 70.71× the binding limit",
+            "time.dt = 0.01 s is 12.01× the binding limit 8.3268e-4 s (convective CFL",
         ),
     ];
     for (set, problem) in sets {

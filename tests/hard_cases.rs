@@ -234,22 +234,26 @@ fn asymmetric_stenosis_runs_a_full_cycle() {
     stenosis_cycle("cases/stenosis_asymmetric.toml");
 }
 
-/// c_r = 8000 (the paper's largest damping): dt = "auto" takes half the damping limit m_f/c_r
-/// and runs; the scene's fixed 1e-4 s (2.3× that limit, so only with --force) is caught.
+/// c_r = 8000 (the paper's largest damping) under the explicit midpoint scheme: dt = "auto"
+/// takes half the damping limit m_f/c_r and runs; a fixed 1e-4 s (2.3× that limit, so only
+/// with --force) is caught. Under `stiff` (the default scene's scheme) the massive points
+/// carry the damping: the scene's 2e-4 s (4.6× m_f/c_r) runs.
 #[test]
 fn damping_8000_is_stable_at_dt_auto_and_caught_at_the_fixed_dt() {
     let short = ["--set", "wall.damping=8000", "--set", "time.cycles=0.02"];
-    let mut auto = vec!["--set", "time.dt=auto"];
-    auto.extend(short);
+    let midpoint = ["--set", "ib.scheme=midpoint"];
+    let auto = [&midpoint[..], &short, &["--set", "time.dt=auto"]].concat();
     let (dir, code, s) = box_case(&auto);
     assert_stable(code, &s, dir.path(), BOX_U, BOX_AREA, 0.125);
     let bound = s["dt_choice"]["bound_by"].as_str().unwrap();
     assert!(bound.contains("damping c_r = 8.000e3"), "{bound}");
-    let mut fixed = vec!["--force"];
-    fixed.extend(short);
+    let fixed = [&midpoint[..], &short, &["--set", "time.dt=1e-4", "--force"]].concat();
     let (_dir, code, s) = box_case(&fixed);
     assert_eq!(code, Some(1));
     assert!(unstable_failure(&s)["step"].as_u64().unwrap() < 50);
+    let (dir, code, s) = box_case(&short);
+    assert_stable(code, &s, dir.path(), BOX_U, BOX_AREA, 0.125);
+    assert_eq!(s["dt"].as_f64(), Some(2e-4));
 }
 
 /// The paper's stiffest coefficients together (c_s = 7e5, c_b = 100, c_r = 8000) at exactly
