@@ -444,3 +444,41 @@ fn a_strongly_curved_custom_vessel_at_dt_auto() {
         );
     }
 }
+
+/// A pump too strong for its loop: the symmetric stenosis at 32×128 with normal_quick's
+/// α = 5e5 (its own is 5e4) sucks the soft reservoir walls from 1.85 cm apart to a third of
+/// the walls' smallest initial distance (the 1.14 cm throat) by t ≈ 1.34 s. The `lumen
+/// closed` guard stops it, naming both walls; before it the run reported "ok".
+#[test]
+fn a_reservoir_sucked_shut_stops_with_lumen_closed() {
+    let (_dir, code, s) = box_case(&[
+        "cases/stenosis_symmetric.toml",
+        "--set",
+        "domain.cells=[32,128]",
+        "--set",
+        "time.dt=2e-4",
+        "--set",
+        "ib.scheme=stiff",
+        "--set",
+        "ib.penalty_stiffness=1e6",
+        "--set",
+        "wall.initial_pressure=35",
+        "--set",
+        "driving.alpha=5e5",
+        "--set",
+        "time.cycles=1.5",
+    ]);
+    assert_eq!(code, Some(1), "{s:#}");
+    let f = unstable_failure(&s);
+    assert_eq!(f["guard"], "lumen closed", "{f:#}");
+    let message = f["message"].as_str().unwrap();
+    assert!(
+        message.contains("\"left\"") && message.contains("\"right\""),
+        "{message}"
+    );
+    let t = f["t"].as_f64().unwrap();
+    assert!((1.1..1.5).contains(&t), "{t}");
+    // Where: between the upper reservoir and Ω_up, near the axis.
+    let y = f["where"]["position"][1].as_f64().unwrap();
+    assert!((12.5..14.5).contains(&y), "{y}");
+}

@@ -16,6 +16,7 @@ pub mod guard {
     pub const CFL: &str = "cfl";
     pub const PENALTY_STRETCH: &str = "penalty stretch";
     pub const UNCONVERGED: &str = "unconverged solve";
+    pub const LUMEN_CLOSED: &str = "lumen closed";
 }
 
 /// A wall point at fault.

@@ -7,6 +7,7 @@ pub mod bench;
 pub mod checkpoint;
 pub mod failure;
 pub mod interrupt;
+mod lumen;
 pub mod recorder;
 mod running;
 pub mod step;

@@ -47,6 +47,28 @@ pub struct Simulation<'m> {
     stretch: Option<(f64, usize, usize)>,
     /// Consecutive steps, up to the last, with a solve that did not converge.
     unconverged_streak: usize,
+    /// The `lumen closed` guard's distance (cm) and its sorting buffer; `None` with fewer
+    /// than two walls.
+    lumen: Option<LumenWatch>,
+}
+
+/// Two walls closer than `bound` mean a closed lumen ([`super::lumen::closing_bound`]).
+struct LumenWatch {
+    bound: f64,
+    keys: Vec<([i64; 2], super::lumen::PointRef)>,
+}
+
+impl LumenWatch {
+    fn new(ib: Option<&IbSystem>, h: f64, extent: f64) -> Option<Self> {
+        let ib = ib.filter(|ib| ib.structures.len() >= 2)?;
+        let curves: Vec<&[[f64; 2]]> = ib.structures.iter().map(|s| &s.curve.x[..]).collect();
+        let mut keys = Vec::new();
+        // Once, at the start: the walls' smallest distance anywhere (cells as large as the
+        // domain, so every pair is compared).
+        let (initial, _, _) = super::lumen::closest_between(&curves, 2.0 * extent, &mut keys)?;
+        let bound = super::lumen::closing_bound(initial, h);
+        Some(LumenWatch { bound, keys })
+    }
 }
 
 impl<'m> Simulation<'m> {
@@ -77,6 +99,8 @@ impl<'m> Simulation<'m> {
             fluid.set_velocity(&sample_velocity(grid, e.flow(), 0.0));
         }
         let ib = build_ib(model, &fluid)?;
+        let extent = (grid.x1() - grid.x0).hypot(grid.y1() - grid.y0);
+        let lumen = LumenWatch::new(ib.as_ref(), grid.h(), extent);
         let has_body_force = body_force(model, 0.0).is_some();
         let force = (has_body_force || driver.drives()).then(|| StaggeredVelocity::zeros(grid));
         Ok(Simulation {
@@ -93,6 +117,7 @@ impl<'m> Simulation<'m> {
             timer: PhaseTimer::default(),
             stretch: None,
             unconverged_streak: 0,
+            lumen,
         })
     }
 
@@ -250,13 +275,14 @@ impl<'m> Simulation<'m> {
     }
 
     /// The guards run after every step, cheapest first; each names what it found.
-    fn check_bounded(&self) -> Result<(), RunError> {
+    fn check_bounded(&mut self) -> Result<(), RunError> {
         let umax = self.fluid.vel.max_abs();
         let failed = self
             .velocity_guard(umax)
             .or_else(|| self.cfl_guard(umax))
             .or_else(|| self.stretch_guard())
-            .or_else(|| self.convergence_guard());
+            .or_else(|| self.convergence_guard())
+            .or_else(|| self.lumen_guard());
         match failed {
             None => Ok(()),
             Some(f) => Err(RunError::Unstable(Box::new(f))),
@@ -328,6 +354,43 @@ impl<'m> Simulation<'m> {
 }
 
 impl Simulation<'_> {
+    /// Points of two different walls closer than the [`LumenWatch`] bound, a lumen sucked
+    /// (nearly) shut (every
+    /// [`super::lumen::CHECK_EVERY`] steps).
+    fn lumen_guard(&mut self) -> Option<Failure> {
+        if self.step % super::lumen::CHECK_EVERY != 0 {
+            return None;
+        }
+        let (ib, watch) = (self.ib.as_ref()?, self.lumen.as_mut()?);
+        let curves: [&[[f64; 2]]; 2];
+        let all: Vec<&[[f64; 2]]>;
+        let list: &[&[[f64; 2]]] = if ib.structures.len() == 2 {
+            curves = [&ib.structures[0].curve.x, &ib.structures[1].curve.x];
+            &curves
+        } else {
+            all = ib.structures.iter().map(|s| &s.curve.x[..]).collect();
+            &all
+        };
+        let bound = watch.bound;
+        let (d, a, b) = super::lumen::closest_between(list, bound, &mut watch.keys)?;
+        let (ca, cb) = (&ib.structures[a.0].curve, &ib.structures[b.0].curve);
+        let (pa, pb) = (ca.x[a.1], cb.x[b.1]);
+        let message = format!(
+            "walls \"{}\" point {} and \"{}\" point {} are {d:.3e} cm apart at ({:.3}, {:.3}) cm, under {:.3e} cm (a third of their smallest distance at the start, at least the kernels' reach 2h): the lumen between them has closed at t = {:.6} s (step {}) — a wall sucked in, e.g. by driving regions too strong for the loop ([driving] alpha) or too little feedback",
+            ca.name,
+            a.1,
+            cb.name,
+            b.1,
+            0.5 * (pa[0] + pb[0]),
+            0.5 * (pa[1] + pb[1]),
+            bound,
+            self.time(),
+            self.step,
+        );
+        let at = WallPoint::on(ca, a.1, pa);
+        Some(Failure::new(self.model, guard::LUMEN_CLOSED, self.step, message).at(at))
+    }
+
     /// `[solver] max_unconverged_steps` consecutive steps with a pressure or Helmholtz solve
     /// that ended above its tolerance.
     fn convergence_guard(&self) -> Option<Failure> {
