@@ -337,15 +337,10 @@ pub fn explicit_target_limit(curve: &Curve, ctx: &StabilityContext) -> Option<Dt
     })
 }
 
-/// `K_eff = K/(1 + K Δt²/(4M))`: the spring force of the implicit midpoint rule for an
-/// undamped massive point, per unit of `Y^{n+½} − X^{n+½}` with `Y^{n+½} = Yⁿ + (Δt/2)Vⁿ`.
-pub fn effective_stiffness(k: f64, mass: f64, dt: f64) -> f64 {
-    k / (1.0 + k * dt * dt / (4.0 * mass))
-}
-
 /// The velocity change `ΔV = V^{n+1} − Vⁿ` of a massive point (mass `m`, spring `k`, damping
 /// `c_r`) by the implicit midpoint rule with `X` held at `x`, from `yh = Yⁿ + (Δt/2)Vⁿ`:
-/// `m ΔV = −Δt (k (yh + (Δt/4)ΔV − x) + c_r (Vⁿ + ΔV/2))`, solved for `ΔV`.
+/// `m ΔV = −Δt (k (yh + (Δt/4)ΔV − x) + c_r (Vⁿ + ΔV/2))`, solved for `ΔV`. Undamped, the
+/// fluid's `k (Ȳ − x)` is `K_eff (yh − x)` with `K_eff = k/(1 + k Δt²/(4m))`.
 pub fn midpoint_kick(
     k: f64,
     m: f64,

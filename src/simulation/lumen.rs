@@ -1,8 +1,8 @@
 //! The `lumen closed` guard: two different walls come closer than a third of their smallest
-//! distance at the start (and at least the kernels' reach 2h). A pump too strong for its
+//! distance in their reference shapes (and at least the kernels' reach 2h). A pump too strong for its
 //! loop sucked soft reservoir walls from 1.85 cm apart to 0.32 cm (|x| = 0.07 for one of
 //! them) while the run reported "ok" (docs/validation.md, "The five shapes"); every shipped
-//! scene that runs sensibly keeps its walls at ≥ 0.49 of their initial distance.
+//! scene that runs sensibly keeps its walls at ≥ 0.49 of that distance.
 
 /// Steps between two checks: a lumen closes over hundreds of steps (≈ 0.1 s), and the check
 /// sorts every wall point (≈ 0.4 % of the default scene's step at this cadence).

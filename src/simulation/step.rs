@@ -61,10 +61,12 @@ struct LumenWatch {
 impl LumenWatch {
     fn new(ib: Option<&IbSystem>, h: f64, extent: f64) -> Option<Self> {
         let ib = ib.filter(|ib| ib.structures.len() >= 2)?;
-        let curves: Vec<&[[f64; 2]]> = ib.structures.iter().map(|s| &s.curve.x[..]).collect();
+        // The reference shapes, not the current positions: a run resumed from a checkpoint
+        // gets the same bound as the uninterrupted one.
+        let curves: Vec<&[[f64; 2]]> = ib.structures.iter().map(|s| &s.curve.z[..]).collect();
         let mut keys = Vec::new();
-        // Once, at the start: the walls' smallest distance anywhere (cells as large as the
-        // domain, so every pair is compared).
+        // Once: the walls' smallest distance anywhere (cells as large as the domain, so every
+        // pair is compared).
         let (initial, _, _) = super::lumen::closest_between(&curves, 2.0 * extent, &mut keys)?;
         let bound = super::lumen::closing_bound(initial, h);
         Some(LumenWatch { bound, keys })
@@ -376,7 +378,7 @@ impl Simulation<'_> {
         let (ca, cb) = (&ib.structures[a.0].curve, &ib.structures[b.0].curve);
         let (pa, pb) = (ca.x[a.1], cb.x[b.1]);
         let message = format!(
-            "walls \"{}\" point {} and \"{}\" point {} are {d:.3e} cm apart at ({:.3}, {:.3}) cm, under {:.3e} cm (a third of their smallest distance at the start, at least the kernels' reach 2h): the lumen between them has closed at t = {:.6} s (step {}) — a wall sucked in, e.g. by driving regions too strong for the loop ([driving] alpha) or too little feedback",
+            "walls \"{}\" point {} and \"{}\" point {} are {d:.3e} cm apart at ({:.3}, {:.3}) cm, under {:.3e} cm (a third of their smallest distance in the reference shapes, at least the kernels' reach 2h): the lumen between them has closed at t = {:.6} s (step {}) — a wall sucked in, e.g. by driving regions too strong for the loop ([driving] alpha) or too little feedback",
             ca.name,
             a.1,
             cb.name,
