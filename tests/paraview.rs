@@ -28,13 +28,19 @@ fn pvbatch(calls: &[(&str, &Path)]) {
             .expect("run pvbatch")
     };
     let mut out = attempt();
-    if !out.status.success() {
-        // `xvfb-run -a` picks a free display number by looking, not by locking: another X
-        // server starting at the same moment (a parallel test run) can take it. Once more.
+    // `xvfb-run -a` picks a free display number by looking, not by locking: another X server
+    // starting at the same moment (a parallel test run) can take it; on a loaded machine the
+    // server has also refused the first GL connection ("bad X server connection", seen twice
+    // in a row in one CI run, 2026-12-20). Up to two more tries, a little apart.
+    for retry in 1..=2 {
+        if out.status.success() {
+            break;
+        }
         eprintln!(
-            "pvbatch failed once (retrying): {}",
+            "pvbatch failed (try {retry} of 2 more): {}",
             String::from_utf8_lossy(&out.stderr)
         );
+        std::thread::sleep(std::time::Duration::from_secs(3 * retry));
         out = attempt();
     }
     assert!(
