@@ -18,7 +18,15 @@ fn installed(tool: &str) -> bool {
 fn pvbatch(calls: &[(&str, &Path)]) {
     let script: Vec<String> = calls
         .iter()
-        .map(|(s, a)| format!("pvbatch '{s}' '{}' || exit 1", a.display()))
+        // Each call up to three times, 2 s apart, inside the one session: pvbatch's first GL
+        // connection to a just-started Xvfb sometimes fails ("bad X server connection") on
+        // this machine, in one CI run on three sessions in a row.
+        .map(|(s, a)| {
+            format!(
+                "ok=0; for i in 1 2 3; do pvbatch '{s}' '{}' && {{ ok=1; break; }}; sleep 2; done; [ $ok = 1 ] || exit 1",
+                a.display()
+            )
+        })
         .collect();
     let attempt = || {
         Command::new("xvfb-run")
@@ -89,14 +97,26 @@ fn paraview_scripts_save_the_field_figures() {
         .status()
         .unwrap();
     assert!(status.success());
-    let calls = [
+    // The state file written by make_state.py must load back with both series: checked in
+    // the same X session (a second `xvfb-run` right after the first failed to connect three
+    // times in a row in CI, 2026-12-20).
+    let check = dir.path().join("load_state.py");
+    std::fs::write(
+        &check,
+        "import sys\nfrom paraview import simple as pv\npv.LoadState(sys.argv[1])\nnames = sorted(k[0] for k in pv.GetSources().keys())\nassert names == ['fields.pvd', 'regions.vtp', 'walls.pvd'], names\n",
+    )
+    .unwrap();
+    let state = run.join("ibvessel.pvsm");
+    let mut calls: Vec<(&str, &Path)> = [
         "paraview/vorticity_panels.py",
         "paraview/pressure_panels.py",
         "paraview/velocity_glyphs.py",
         "paraview/wall_panels.py",
         "paraview/make_state.py",
     ]
-    .map(|s| (s, run.as_path()));
+    .map(|s| (s, run.as_path()))
+    .to_vec();
+    calls.push((check.to_str().unwrap(), &state));
     pvbatch(&calls);
     let figures = run.join("plots/paraview");
     let mut names: Vec<String> = Vec::new();
@@ -113,12 +133,4 @@ fn paraview_scripts_save_the_field_figures() {
     let a = std::fs::read(figures.join("vorticity_0.png")).unwrap();
     let b = std::fs::read(figures.join("vorticity_3.png")).unwrap();
     assert_ne!(a, b);
-    // The state file loads back with both series.
-    let check = dir.path().join("load_state.py");
-    std::fs::write(
-        &check,
-        "import sys\nfrom paraview import simple as pv\npv.LoadState(sys.argv[1])\nnames = sorted(k[0] for k in pv.GetSources().keys())\nassert names == ['fields.pvd', 'regions.vtp', 'walls.pvd'], names\n",
-    )
-    .unwrap();
-    pvbatch(&[(check.to_str().unwrap(), &run.join("ibvessel.pvsm"))]);
 }
