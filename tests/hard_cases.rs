@@ -447,7 +447,7 @@ fn a_strongly_curved_custom_vessel_at_dt_auto() {
 
 /// A pump too strong for its loop: the symmetric stenosis at 32×128 with normal_quick's
 /// α = 5e5 (its own is 5e4) sucks the soft reservoir walls from 1.85 cm apart to a third of
-/// the walls' smallest initial distance (the 1.14 cm throat) by t ≈ 1.34 s. The `lumen
+/// the walls' smallest reference distance (the 1.0 cm throat) by t ≈ 1.35 s. The `lumen
 /// closed` guard stops it, naming both walls; before it the run reported "ok".
 #[test]
 fn a_reservoir_sucked_shut_stops_with_lumen_closed() {
