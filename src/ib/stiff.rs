@@ -165,6 +165,11 @@ impl StiffWall {
         self.c_b.is_empty() && (0..self.c_s.len()).all(|k| self.implicit_cs(k) == 0.0)
     }
 
+    /// The damping point `k`'s massive point carries (0 if none).
+    fn carried(&self, k: usize) -> f64 {
+        self.mass_damping.get(k).copied().unwrap_or(0.0)
+    }
+
     /// `γ = Δt/(2 m_a)`: the local mobility's velocity response to a force over the step.
     pub fn gamma(&self, dt: f64) -> f64 {
         dt / (2.0 * self.assumed_mass)
@@ -281,7 +286,7 @@ impl StiffWall {
                 if m <= 0.0 {
                     continue;
                 }
-                let c_r = self.mass_damping.get(k).copied().unwrap_or(0.0);
+                let c_r = self.carried(k);
                 // `K (yh − X)` was added; the implicit midpoint's `K (Ȳ − X)` is wanted, with
                 // `Ȳ = yh + (Δt/4) ΔV`; and the explicit `−c_r U` the massive point now carries.
                 let dv = midpoint_kick(p.k, m, c_r, dt, p.y_eval[k], x_half[k], p.vy[k]);
@@ -368,7 +373,7 @@ pub fn advance_penalty(p: &mut PenaltyMass, wall: &StiffWall, x_half: &[[f64; 2]
         let (y, v) = (&mut p.y[k], &mut p.vy[k]);
         let yh = [y[0] + 0.5 * dt * v[0], y[1] + 0.5 * dt * v[1]];
         if m > 0.0 {
-            let c_r = wall.mass_damping.get(k).copied().unwrap_or(0.0);
+            let c_r = wall.carried(k);
             let dv = midpoint_kick(p.k, m, c_r, dt, yh, x_half[k], *v);
             *v = [v[0] + dv[0], v[1] + dv[1]];
         }

@@ -18,36 +18,37 @@ pub fn closing_bound(initial: f64, h: f64) -> f64 {
 /// A point `k` of curve `curve`.
 pub type PointRef = (usize, usize);
 
+/// One sorted entry: the point's cell, which point, and where it is.
+pub type Key = ([i64; 2], PointRef, [f64; 2]);
+
 /// The closest pair of points on different curves that are less than `reach` apart, as
 /// `(distance, a, b)`; `None` when no such pair exists. Points are sorted into square cells of
 /// side `reach` (`keys`, reused between calls), so only neighbouring cells are compared.
-pub fn closest_between(
-    curves: &[&[[f64; 2]]],
+pub fn closest_between<'a>(
+    curves: impl IntoIterator<Item = &'a [[f64; 2]]>,
     reach: f64,
-    keys: &mut Vec<([i64; 2], PointRef)>,
+    keys: &mut Vec<Key>,
 ) -> Option<(f64, PointRef, PointRef)> {
     keys.clear();
-    for (c, pts) in curves.iter().enumerate() {
+    for (c, pts) in curves.into_iter().enumerate() {
         for (k, p) in pts.iter().enumerate() {
             if p[0].is_finite() && p[1].is_finite() {
                 let cell = [(p[0] / reach).floor() as i64, (p[1] / reach).floor() as i64];
-                keys.push((cell, (c, k)));
+                keys.push((cell, (c, k), *p));
             }
         }
     }
     keys.sort_unstable_by_key(|e| e.0);
-    let at = |r: PointRef| curves[r.0][r.1];
     let mut best: Option<(f64, PointRef, PointRef)> = None;
-    for &(cell, a) in keys.iter() {
+    for &(cell, a, p) in keys.iter() {
         for dx in -1..=1 {
             for dy in -1..=1 {
                 let near = [cell[0] + dx, cell[1] + dy];
                 let from = keys.partition_point(|e| e.0 < near);
-                for &(_, b) in keys[from..].iter().take_while(|e| e.0 == near) {
+                for &(_, b, q) in keys[from..].iter().take_while(|e| e.0 == near) {
                     if b.0 <= a.0 {
                         continue;
                     }
-                    let (p, q) = (at(a), at(b));
                     let d = (p[0] - q[0]).hypot(p[1] - q[1]);
                     if d < reach && best.is_none_or(|(m, _, _)| d < m) {
                         best = Some((d, a, b));
@@ -77,9 +78,12 @@ mod tests {
         let mut right: Vec<[f64; 2]> = (0..50).map(|k| [0.5, 0.02 * k as f64]).collect();
         let mut keys = Vec::new();
         // Points of one curve are 0.02 apart: never a pair.
-        assert!(closest_between(&[&left, &right], 0.25, &mut keys).is_none());
+        let both = |l: &[[f64; 2]], r: &[[f64; 2]], keys: &mut Vec<Key>| {
+            closest_between([l, r], 0.25, keys)
+        };
+        assert!(both(&left, &right, &mut keys).is_none());
         right[17] = [-0.4, 0.33];
-        let (d, a, b) = closest_between(&[&left, &right], 0.25, &mut keys).unwrap();
+        let (d, a, b) = both(&left, &right, &mut keys).unwrap();
         assert_eq!((a.0, b), (0, (1, 17)));
         assert!((d - 0.1f64.hypot(0.01)).abs() < 1e-12, "{d}");
         // Against a quadratic search.

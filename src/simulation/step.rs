@@ -55,7 +55,7 @@ pub struct Simulation<'m> {
 /// Two walls closer than `bound` mean a closed lumen ([`super::lumen::closing_bound`]).
 struct LumenWatch {
     bound: f64,
-    keys: Vec<([i64; 2], super::lumen::PointRef)>,
+    keys: Vec<super::lumen::Key>,
 }
 
 impl LumenWatch {
@@ -63,11 +63,11 @@ impl LumenWatch {
         let ib = ib.filter(|ib| ib.structures.len() >= 2)?;
         // The reference shapes, not the current positions: a run resumed from a checkpoint
         // gets the same bound as the uninterrupted one.
-        let curves: Vec<&[[f64; 2]]> = ib.structures.iter().map(|s| &s.curve.z[..]).collect();
+        let references = ib.structures.iter().map(|s| &s.curve.z[..]);
         let mut keys = Vec::new();
         // Once: the walls' smallest distance anywhere (cells as large as the domain, so every
         // pair is compared).
-        let (initial, _, _) = super::lumen::closest_between(&curves, 2.0 * extent, &mut keys)?;
+        let (initial, _, _) = super::lumen::closest_between(references, 2.0 * extent, &mut keys)?;
         let bound = super::lumen::closing_bound(initial, h);
         Some(LumenWatch { bound, keys })
     }
@@ -364,17 +364,9 @@ impl Simulation<'_> {
             return None;
         }
         let (ib, watch) = (self.ib.as_ref()?, self.lumen.as_mut()?);
-        let curves: [&[[f64; 2]]; 2];
-        let all: Vec<&[[f64; 2]]>;
-        let list: &[&[[f64; 2]]] = if ib.structures.len() == 2 {
-            curves = [&ib.structures[0].curve.x, &ib.structures[1].curve.x];
-            &curves
-        } else {
-            all = ib.structures.iter().map(|s| &s.curve.x[..]).collect();
-            &all
-        };
         let bound = watch.bound;
-        let (d, a, b) = super::lumen::closest_between(list, bound, &mut watch.keys)?;
+        let walls = ib.structures.iter().map(|s| &s.curve.x[..]);
+        let (d, a, b) = super::lumen::closest_between(walls, bound, &mut watch.keys)?;
         let (ca, cb) = (&ib.structures[a.0].curve, &ib.structures[b.0].curve);
         let (pa, pb) = (ca.x[a.1], cb.x[b.1]);
         let message = format!(
