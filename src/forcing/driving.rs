@@ -90,12 +90,30 @@ impl DesiredVelocity {
                 x_c,
                 half_width,
                 downstream,
-            } => {
-                let z = (x - x_c) / half_width;
-                [0.0, -downstream.at(t) * (1.0 - z * z).max(0.0)]
-            }
+            } => parabolic_y(x, *x_c, *half_width, downstream.at(t)),
         }
     }
+
+    /// `at(x, y, t)` for many points at one time t: a waveform is evaluated once, not per
+    /// face (it was ≈ 1 % of a 32×128 step).
+    pub fn at_time(&self, t: f64) -> impl Fn(f64, f64) -> [f64; 2] + '_ {
+        let speed = match self {
+            DesiredVelocity::ParabolicY { downstream, .. } => downstream.at(t),
+            _ => 0.0,
+        };
+        move |x, y| match self {
+            DesiredVelocity::ParabolicY {
+                x_c, half_width, ..
+            } => parabolic_y(x, *x_c, *half_width, speed),
+            _ => self.at(x, y, t),
+        }
+    }
+}
+
+/// The downward parabolic profile of centre speed `speed` across `x_c ± half_width`.
+fn parabolic_y(x: f64, x_c: f64, half_width: f64, speed: f64) -> [f64; 2] {
+    let z = (x - x_c) / half_width;
+    [0.0, -speed * (1.0 - z * z).max(0.0)]
 }
 
 /// A rectangle of faces driven towards a desired velocity with strength α (g/(cm³·s)).
@@ -193,9 +211,10 @@ impl DrivingRegion {
         let (rate, theta) = self.factors(dt, density);
         let (decay, te) = (rate * dt, t + theta * dt);
         let phi1 = decay / x;
+        let desired = self.desired.at_time(te);
         for (comp, faces) in [&self.u_faces, &self.v_faces].into_iter().enumerate() {
             for &(at, p) in faces {
-                out.push(comp, at, self.desired.at(p[0], p[1], te)[comp], decay, phi1);
+                out.push(comp, at, desired(p[0], p[1])[comp], decay, phi1);
             }
         }
     }

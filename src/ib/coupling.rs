@@ -328,12 +328,20 @@ impl IbSystem {
         let bounds = [g.x0, g.x1(), g.y0, g.y1()];
         let (px, py) = (g.periodic_x, g.periodic_y);
         for (i, s) in self.structures.iter_mut().enumerate() {
+            // The fastest point by |U|² and one `hypot` for it: a `hypot` per point was 1 % of
+            // a 32×128 step.
+            let mut fastest = [0.0, 0.0];
+            let mut fastest_sq = 0.0;
             for k in 0..s.curve.len() {
                 let u = s.u_mid_new[k];
                 let x = &mut s.curve.x[k];
                 *x = [x[0] + dt * u[0], x[1] + dt * u[1]];
-                stats.max_point_speed = stats.max_point_speed.max(u[0].hypot(u[1]));
+                let sq = u[0] * u[0] + u[1] * u[1];
+                if sq > fastest_sq {
+                    (fastest, fastest_sq) = (u, sq);
+                }
             }
+            stats.max_point_speed = stats.max_point_speed.max(fastest[0].hypot(fastest[1]));
             if let Some(p) = s.penalty.as_mut() {
                 match self.stiff.get(i) {
                     Some(w) => super::stiff::advance_penalty(p, w, &s.x_half, dt),
