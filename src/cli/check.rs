@@ -82,6 +82,17 @@ pub fn describe_model(model: &Model) -> String {
         model.dt, model.t_end, model.steps
     );
     let _ = writeln!(r, "time step: {}", model.dt_choice.describe());
+    let sv = &model.solver;
+    let _ = writeln!(
+        r,
+        "solver: {} pressure, stops at a divergence ≤ {:e}·U/h (also the Helmholtz sweeps), ≤ {} cycles",
+        match sv.pressure {
+            crate::fluid::PressureSolver::Multigrid => "multigrid",
+            crate::fluid::PressureSolver::Fft => "FFT",
+        },
+        sv.tolerance,
+        sv.max_cycles
+    );
     let _ = writeln!(r, "effects: {}", model.effects.len());
     for e in &model.effects {
         let _ = writeln!(r, "  - {}: {}", e.name(), e.describe());
