@@ -143,8 +143,9 @@ fn reference_curve(name: &str, shape: &CurveShapeSpec, ds: f64, n: usize) -> Res
 }
 
 /// Coefficients of one vessel segment kind: the artery carries Table 1's values; bridges are
-/// stiff, massless holders (implicit under the `stiff` scheme, docs/ib.md §12); the reservoir
-/// walls are soft and massless (docs/model.md A3).
+/// stiff, massless holders (implicit under the `stiff` scheme, docs/ib.md §12), lightly damped
+/// against their own high-frequency oscillation; the reservoir walls are soft and massless
+/// (docs/model.md A3).
 pub fn segment_coefficients(kind: SegmentKind, wall: &WallSpec) -> SegmentCoefficients {
     match kind {
         SegmentKind::Artery => SegmentCoefficients {
@@ -159,6 +160,7 @@ pub fn segment_coefficients(kind: SegmentKind, wall: &WallSpec) -> SegmentCoeffi
         },
         SegmentKind::Bridge => SegmentCoefficients {
             target: wall.bridge_stiffness,
+            damping: wall.bridge_damping,
             bending: wall.bending,
             holder: true,
             ..Default::default()

@@ -445,10 +445,13 @@ fn a_strongly_curved_custom_vessel_at_dt_auto() {
     }
 }
 
-/// A pump too strong for its loop: the symmetric stenosis at 32×128 with normal_quick's
-/// α = 5e5 (its own is 5e4) sucks the soft reservoir walls from 1.85 cm apart to a third of
-/// the walls' smallest reference distance (the 1.0 cm throat) by t ≈ 1.35 s. The `lumen
-/// closed` guard stops it, naming both walls; before it the run reported "ok".
+/// Walls sucked shut: the symmetric stenosis at 32×128 with normal_quick's α = 5e5 (its own is
+/// 5e4) and undamped bridges (`wall.bridge_damping = 0`, the model before 2026-12-20: their
+/// own high-frequency oscillation rings at the bridge–reservoir junction, docs/ib.md §12)
+/// sucks the soft reservoir walls from 1.85 cm apart to a third of the walls' smallest
+/// reference distance (the 1.0 cm throat) by t ≈ 1.35 s. The `lumen closed` guard stops it,
+/// naming both walls; before the guard the run reported "ok". With the bridges damped the
+/// same case stays open (α up to 2e6 measured).
 #[test]
 fn a_reservoir_sucked_shut_stops_with_lumen_closed() {
     let (_dir, code, s) = box_case(&[
@@ -465,6 +468,8 @@ fn a_reservoir_sucked_shut_stops_with_lumen_closed() {
         "wall.initial_pressure=35",
         "--set",
         "driving.alpha=5e5",
+        "--set",
+        "wall.bridge_damping=0",
         "--set",
         "time.cycles=1.5",
     ]);

@@ -118,3 +118,58 @@ fn normal_artery_short_run() {
         "diameter in systole {systole} not above the early-diastolic {early}"
     );
 }
+
+/// The mean of `pressure_cycles` over the rows with t in [t0, t1].
+fn mean_cycles(s: &Series, t0: f64, t1: f64) -> f64 {
+    let (t, c) = (col(s, "t"), col(s, "pressure_cycles"));
+    let inside: Vec<f64> = t
+        .iter()
+        .zip(&c)
+        .filter(|(t, _)| (t0..=t1).contains(*t))
+        .map(|(_, c)| *c)
+        .collect();
+    inside.iter().sum::<f64>() / inside.len() as f64
+}
+
+/// The bridges' own oscillation (their stiff springs near the step's Nyquist frequency, which
+/// neither scheme damps: docs/ib.md §12) grows over the first two cycles of the embedded
+/// default into a pressure ringing at the bridges that the projection's warm start cannot
+/// follow. With `wall.bridge_damping` (the default) the pressure solve stays at ≈ 2 cycles per
+/// step; undamped it climbs to ≈ 4.6 by t = 1.8 s. Two runs of 9000 steps, ≈ 15 s.
+#[test]
+fn damped_bridges_keep_the_pressure_solve_from_growing() {
+    let cycles = |extra: &[&str]| {
+        let dir = tempfile::tempdir().unwrap();
+        let mut overrides = vec![
+            "time.cycles=1.8".to_string(),
+            "output.fields=false".to_string(),
+            "output.plots=false".to_string(),
+        ];
+        overrides.extend(extra.iter().map(|s| s.to_string()));
+        let loaded = load_scene(Path::new("cases/default.toml"), &overrides).expect("scene");
+        let model = Model::from_scene(&loaded).expect("model builds");
+        let opts = RunOptions {
+            out_dir: dir.path().to_path_buf(),
+            quiet: true,
+            ..Default::default()
+        };
+        run(&model, &opts, &mut NoProgress).expect("the run stays stable");
+        let s = Series::read(&dir.path().join("series.csv")).expect("series.csv");
+        (mean_cycles(&s, 0.2, 0.5), mean_cycles(&s, 1.5, 1.8))
+    };
+    let (damped_early, damped_late) = cycles(&[]);
+    let (undamped_early, undamped_late) = cycles(&["wall.bridge_damping=0"]);
+    println!(
+        "pressure cycles per step, t ∈ [0.2, 0.5] and [1.5, 1.8] s: damped {damped_early:.2} → \
+         {damped_late:.2}, undamped {undamped_early:.2} → {undamped_late:.2}"
+    );
+    assert!(damped_late < 2.6, "{damped_late}");
+    assert!(
+        damped_late <= damped_early + 0.1,
+        "{damped_early} → {damped_late}"
+    );
+    assert!(
+        undamped_late > 1.5 * damped_late,
+        "{undamped_late} vs {damped_late}"
+    );
+}

@@ -139,6 +139,13 @@ pub struct WallSpec {
     /// Target stiffness of the rigid bridges (100 c_s, A3).
     #[serde(default = "d_bridge_stiffness")]
     pub bridge_stiffness: f64,
+    /// Damping of the bridges (dyn·s/cm³). Their stiff target springs have an oscillation of
+    /// their own near the step's Nyquist frequency that neither scheme damps (the trapezoidal
+    /// rule under `stiff`, leapfrog under the explicit ones); undamped it grows over the
+    /// cycles into a pressure ringing of ±15 mmHg at the bridge and doubles the pressure
+    /// solve's cycles (docs/ib.md §12, "The bridges' own oscillation"). 0 turns it off.
+    #[serde(default = "d_bridge_damping")]
+    pub bridge_damping: f64,
     /// Open layout: the anchors couple to the fluid at their reference positions (docs/ib.md
     /// §11). `false` lets them move with their stencils like every other point.
     #[serde(default = "yes")]
@@ -178,6 +185,9 @@ fn d_wall_mass() -> f64 {
 fn d_bridge_stiffness() -> f64 {
     7e7
 }
+fn d_bridge_damping() -> f64 {
+    30.0
+}
 fn d_reservoir_stiffness() -> f64 {
     3.5e4
 }
@@ -191,6 +201,7 @@ impl Default for WallSpec {
             mass: d_wall_mass(),
             tension: 0.0,
             bridge_stiffness: d_bridge_stiffness(),
+            bridge_damping: d_bridge_damping(),
             tethered_anchors: true,
             reservoir_stiffness: d_reservoir_stiffness(),
             initial_pressure: 0.0,

@@ -66,6 +66,7 @@ fn wall(scene: &Scene, p: &mut Problems) {
         p.non_negative("wall.mass", w.mass, "in g/cm²");
         p.non_negative("wall.tension", w.tension, "in dyn/cm");
         p.non_negative("wall.bridge_stiffness", w.bridge_stiffness, "in dyn/cm³");
+        p.non_negative("wall.bridge_damping", w.bridge_damping, "in dyn·s/cm³");
         p.non_negative(
             "wall.reservoir_stiffness",
             w.reservoir_stiffness,
