@@ -26,15 +26,12 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     sab / (saa * sbb).sqrt()
 }
 
-#[test]
-fn normal_artery_short_run() {
+/// Runs `scene` with `overrides` in a temporary folder; the run must end "ok". Returns its
+/// step count and `series.csv`.
+fn run_scene(scene: &str, overrides: &[&str]) -> (usize, Series) {
     let dir = tempfile::tempdir().unwrap();
-    let overrides = [
-        "time.cycles=0.3".to_string(),
-        "output.fields=false".to_string(),
-        "output.series_every=5".to_string(),
-    ];
-    let loaded = load_scene(Path::new("cases/normal_quick.toml"), &overrides).expect("scene loads");
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let loaded = load_scene(Path::new(scene), &overrides).expect("scene loads");
     let model = Model::from_scene(&loaded).expect("model builds");
     let opts = RunOptions {
         out_dir: dir.path().to_path_buf(),
@@ -42,8 +39,21 @@ fn normal_artery_short_run() {
         ..Default::default()
     };
     let report = run(&model, &opts, &mut NoProgress).expect("the run stays stable");
-    assert!(report.steps >= 3000);
     let s = Series::read(&dir.path().join("series.csv")).expect("series.csv");
+    (report.steps, s)
+}
+
+#[test]
+fn normal_artery_short_run() {
+    let (steps, s) = run_scene(
+        "cases/normal_quick.toml",
+        &[
+            "time.cycles=0.3",
+            "output.fields=false",
+            "output.series_every=5",
+        ],
+    );
+    assert!(steps >= 3000);
     let t = col(&s, "t");
     let d = col(&s, "diameter");
     let p = col(&s, "p_transmural");
@@ -139,22 +149,12 @@ fn mean_cycles(s: &Series, t0: f64, t1: f64) -> f64 {
 #[test]
 fn damped_bridges_keep_the_pressure_solve_from_growing() {
     let cycles = |extra: &[&str]| {
-        let dir = tempfile::tempdir().unwrap();
-        let mut overrides = vec![
-            "time.cycles=1.8".to_string(),
-            "output.fields=false".to_string(),
-            "output.plots=false".to_string(),
+        let base = [
+            "time.cycles=1.8",
+            "output.fields=false",
+            "output.plots=false",
         ];
-        overrides.extend(extra.iter().map(|s| s.to_string()));
-        let loaded = load_scene(Path::new("cases/default.toml"), &overrides).expect("scene");
-        let model = Model::from_scene(&loaded).expect("model builds");
-        let opts = RunOptions {
-            out_dir: dir.path().to_path_buf(),
-            quiet: true,
-            ..Default::default()
-        };
-        run(&model, &opts, &mut NoProgress).expect("the run stays stable");
-        let s = Series::read(&dir.path().join("series.csv")).expect("series.csv");
+        let (_, s) = run_scene("cases/default.toml", &[&base[..], extra].concat());
         (mean_cycles(&s, 0.2, 0.5), mean_cycles(&s, 1.5, 1.8))
     };
     let (damped_early, damped_late) = cycles(&[]);
