@@ -86,10 +86,7 @@ pub fn describe_model(model: &Model) -> String {
     let _ = writeln!(
         r,
         "solver: {} pressure, stops at a divergence ≤ {:e}·U/h (also the Helmholtz sweeps), ≤ {} cycles",
-        match sv.pressure {
-            crate::fluid::PressureSolver::Multigrid => "multigrid",
-            crate::fluid::PressureSolver::Fft => "FFT",
-        },
+        sv.pressure.name(),
         sv.tolerance,
         sv.max_cycles
     );

@@ -74,10 +74,7 @@ pub fn bench_step(
             nx,
             ny,
             threads,
-            pressure: match pressure {
-                PressureSolver::Multigrid => "multigrid",
-                PressureSolver::Fft => "fft",
-            },
+            pressure: pressure.name(),
             ms_per_step: ms,
             ns_per_cell: ms * 1e6 / (nx * ny) as f64,
             cycles: cycles as f64 / steps as f64,

@@ -17,6 +17,16 @@ pub enum PressureSolver {
     Fft,
 }
 
+impl PressureSolver {
+    /// The scene's spelling (`[solver] pressure`).
+    pub fn name(self) -> &'static str {
+        match self {
+            PressureSolver::Multigrid => "multigrid",
+            PressureSolver::Fft => "fft",
+        }
+    }
+}
+
 /// Physical parameters and term treatments.
 #[derive(Clone, Debug)]
 pub struct FluidParams {
