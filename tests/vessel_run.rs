@@ -145,7 +145,7 @@ fn mean_cycles(s: &Series, t0: f64, t1: f64) -> f64 {
 /// neither scheme damps: docs/ib.md §12) grows over the first two cycles of the embedded
 /// default into a pressure ringing at the bridges that the projection's warm start cannot
 /// follow. With `wall.bridge_damping` (the default) the pressure solve stays at ≈ 2 cycles per
-/// step; undamped it climbs to ≈ 4.6 by t = 1.8 s. Two runs of 9000 steps, ≈ 15 s.
+/// step; undamped it climbs to ≈ 4.6 by t = 1.8 s. Two runs of 9000 steps, ≈ 20 s.
 #[test]
 fn damped_bridges_keep_the_pressure_solve_from_growing() {
     let cycles = |extra: &[&str]| {

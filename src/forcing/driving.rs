@@ -83,37 +83,28 @@ impl std::fmt::Debug for DesiredVelocity {
 
 impl DesiredVelocity {
     pub fn at(&self, x: f64, y: f64, t: f64) -> [f64; 2] {
-        match self {
-            DesiredVelocity::Field(f) => f(x, y, t),
-            DesiredVelocity::Womersley(w) => [0.0, w.v(x, t)],
-            DesiredVelocity::ParabolicY {
-                x_c,
-                half_width,
-                downstream,
-            } => parabolic_y(x, *x_c, *half_width, downstream.at(t)),
-        }
+        self.at_time(t)(x, y)
     }
 
-    /// `at(x, y, t)` for many points at one time t: a waveform is evaluated once, not per
-    /// face (it was ≈ 1 % of a 32×128 step).
+    /// The desired velocity at time t as a function of position: a waveform is evaluated
+    /// once for all the points asked for, not per face (it was ≈ 1 % of a 32×128 step).
     pub fn at_time(&self, t: f64) -> impl Fn(f64, f64) -> [f64; 2] + '_ {
         let speed = match self {
             DesiredVelocity::ParabolicY { downstream, .. } => downstream.at(t),
             _ => 0.0,
         };
         move |x, y| match self {
+            DesiredVelocity::Field(f) => f(x, y, t),
+            DesiredVelocity::Womersley(w) => [0.0, w.v(x, t)],
             DesiredVelocity::ParabolicY {
                 x_c, half_width, ..
-            } => parabolic_y(x, *x_c, *half_width, speed),
-            _ => self.at(x, y, t),
+            } => {
+                // The downward parabolic profile of centre speed `speed`.
+                let z = (x - x_c) / half_width;
+                [0.0, -speed * (1.0 - z * z).max(0.0)]
+            }
         }
     }
-}
-
-/// The downward parabolic profile of centre speed `speed` across `x_c ± half_width`.
-fn parabolic_y(x: f64, x_c: f64, half_width: f64, speed: f64) -> [f64; 2] {
-    let z = (x - x_c) / half_width;
-    [0.0, -speed * (1.0 - z * z).max(0.0)]
 }
 
 /// A rectangle of faces driven towards a desired velocity with strength α (g/(cm³·s)).
