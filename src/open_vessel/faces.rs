@@ -186,6 +186,28 @@ pub fn open_faces(
             ),
         ));
     }
+    let axis = (x0, h, nx);
+    let ranges = outlet_ranges(outlets, axis, &south_inside, outlet_side)?;
+    Ok(OpenFaces {
+        inlet_side,
+        outlet_side,
+        inlet_lumen,
+        outlet_lumen,
+        inlet,
+        outlets: ranges,
+        exterior_inlet,
+        exterior_outlet,
+    })
+}
+
+/// The outlets' face ranges on the outlet side (axis origin, spacing, count): each within
+/// `south_inside` (the lumen less the wall's reach), at least one face, none overlapping.
+fn outlet_ranges(
+    outlets: &[Option<(f64, f64)>],
+    (x0, h, nx): (f64, f64, usize),
+    south_inside: &Range<usize>,
+    outlet_side: Side,
+) -> Result<Vec<Range<usize>>, (String, String)> {
     let mut ranges: Vec<Range<usize>> = Vec::new();
     for (k, o) in outlets.iter().enumerate() {
         let range = match o {
@@ -215,16 +237,7 @@ pub fn open_faces(
         }
         ranges.push(range);
     }
-    Ok(OpenFaces {
-        inlet_side,
-        outlet_side,
-        inlet_lumen,
-        outlet_lumen,
-        inlet,
-        outlets: ranges,
-        exterior_inlet,
-        exterior_outlet,
-    })
+    Ok(ranges)
 }
 
 #[cfg(test)]
