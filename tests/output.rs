@@ -812,10 +812,12 @@ fn sweep_and_compare_runs_get_a_log_and_plots_like_a_run() {
 fn an_unconverged_solve_is_warned_in_the_log_and_counted_in_its_table() {
     let dir = tempfile::tempdir().unwrap();
     // One multigrid cycle per pressure solve cannot reach the tolerance: every step counts
-    // (with the guard that would stop the run after 10 such steps off).
+    // (with the guard that would stop the run after 10 such steps off). Multigrid named: the
+    // periodic box would take the exact FFT solve.
     let out = ibvessel()
         .args(["run", "cases/normal_quick.toml", "--quiet"])
         .args(["--set", "time.cycles=0.002", "--set", "solver.max_cycles=1"])
+        .args(["--set", "solver.pressure=\"multigrid\""])
         .args(["--set", "solver.max_unconverged_steps=0"])
         .args([
             "--set",

@@ -153,6 +153,8 @@ fn damped_bridges_keep_the_pressure_solve_from_growing() {
             "time.cycles=1.8",
             "output.fields=false",
             "output.plots=false",
+            // The periodic box would take the FFT solve (no cycles to count).
+            "solver.pressure=\"multigrid\"",
         ];
         let (_, s) = run_scene("cases/default.toml", &[&base[..], extra].concat());
         (mean_cycles(&s, 0.2, 0.5), mean_cycles(&s, 1.5, 1.8))
@@ -172,4 +174,48 @@ fn damped_bridges_keep_the_pressure_solve_from_growing() {
         undamped_late > 1.5 * damped_late,
         "{undamped_late} vs {damped_late}"
     );
+}
+
+/// `[solver] pressure = "auto"` takes the FFT solve in the periodic box: the same discrete
+/// Poisson problem solved exactly, so the vessel's figures are those of a tightly converged
+/// multigrid run. A different operator (or a solution that missed the driving regions' or the
+/// wall's contribution) would move the diameter and the transmural pressure by far more than
+/// the written precision (`series.csv` keeps 7 significant digits of p_transmural; measured:
+/// identical series at a 1e-12 tolerance); 1000 steps of the embedded default, ≈ 2 s.
+#[test]
+fn the_periodic_box_takes_the_fft_solve_and_multigrid_agrees_with_it() {
+    let base = [
+        "time.cycles=0.2",
+        "output.fields=false",
+        "output.plots=false",
+        "output.series_every=10",
+        // Tight, for the Helmholtz sweeps of both runs too (the tolerance is shared): at 1e-10
+        // the multigrid run's own error still shows in p_transmural (2e-7).
+        "solver.tolerance=1e-12",
+    ];
+    let (_, auto) = run_scene("cases/default.toml", &base);
+    let (_, mg) = run_scene(
+        "cases/default.toml",
+        &[&base[..], &["solver.pressure=\"multigrid\""]].concat(),
+    );
+    let cycles = |s: &Series| col(s, "pressure_cycles").iter().sum::<f64>();
+    assert_eq!(
+        cycles(&auto),
+        0.0,
+        "auto chose multigrid in the periodic box"
+    );
+    assert!(cycles(&mg) > 0.0);
+    assert!(col(&auto, "max_divergence").iter().all(|d| *d < 1e-9));
+    for (name, floor) in [("diameter", 1.0), ("p_transmural", 1.0), ("v_mid", 1.0)] {
+        let (a, b) = (col(&auto, name), col(&mg, name));
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs() / y.abs().max(floor))
+            .fold(0.0f64, f64::max);
+        assert!(
+            worst < 2e-6,
+            "{name}: FFT and multigrid differ by {worst:e}"
+        );
+    }
 }

@@ -82,14 +82,7 @@ pub fn describe_model(model: &Model) -> String {
         model.dt, model.t_end, model.steps
     );
     let _ = writeln!(r, "time step: {}", model.dt_choice.describe());
-    let sv = &model.solver;
-    let _ = writeln!(
-        r,
-        "solver: {} pressure, stops at a divergence ≤ {:e}·U/h (also the Helmholtz sweeps), ≤ {} cycles",
-        sv.pressure.name(),
-        sv.tolerance,
-        sv.max_cycles
-    );
+    let _ = writeln!(r, "solver: {}", solver_line(model));
     let _ = writeln!(r, "effects: {}", model.effects.len());
     for e in &model.effects {
         let _ = writeln!(r, "  - {}: {}", e.name(), e.describe());
@@ -132,4 +125,28 @@ pub fn describe_model(model: &Model) -> String {
         }
     }
     r
+}
+
+/// The pressure solver the run uses (and why, when `auto` chose it) and the stopping test.
+fn solver_line(model: &Model) -> String {
+    use crate::fluid::PressureSolver;
+    use crate::scene::PressureSolverKind;
+    let sv = &model.solver;
+    let chosen = match (model.scene.solver.pressure, sv.pressure) {
+        (PressureSolverKind::Auto, PressureSolver::Fft) => {
+            " (auto: the grid is periodic on both axes)"
+        }
+        (PressureSolverKind::Auto, _) => " (auto: the grid has non-periodic sides)",
+        _ => "",
+    };
+    match sv.pressure {
+        PressureSolver::Fft => format!(
+            "fft pressure{chosen}, exact; the Helmholtz sweeps stop at ≤ {:e}·U/h, ≤ {} cycles",
+            sv.tolerance, sv.max_cycles
+        ),
+        PressureSolver::Multigrid => format!(
+            "multigrid pressure{chosen}, stops at a divergence ≤ {:e}·U/h (also the Helmholtz sweeps), ≤ {} cycles",
+            sv.tolerance, sv.max_cycles
+        ),
+    }
 }

@@ -184,6 +184,7 @@ impl Model {
         )
         .map_err(|e| resolve_error(origin, "inlet", e))?;
         effects.extend(box_effects(scene, &scenario));
+        let solver = solver_params(scene, &grid);
         let mut model = Model {
             name: loaded.name.clone(),
             origin: origin.to_string(),
@@ -202,7 +203,7 @@ impl Model {
             period: scene.time.period,
             effects,
             fluid: fluid_params(scene),
-            solver: solver_params(scene),
+            solver,
             max_unconverged_steps: scene.solver.max_unconverged_steps,
             ib,
             output: OutputPlan::from_scene(scene),

@@ -20,12 +20,14 @@ impl From<ViscousSpec> for ViscousTreatment {
     }
 }
 
-impl From<PressureSolverKind> for PressureSolver {
-    fn from(p: PressureSolverKind) -> Self {
-        match p {
-            PressureSolverKind::Multigrid => PressureSolver::Multigrid,
-            PressureSolverKind::Fft => PressureSolver::Fft,
-        }
+/// The scene's `[solver] pressure` on this grid: `auto` takes the periodic FFT solve where
+/// the grid is periodic on both axes (one transform pair instead of 2–6 multigrid cycles, the
+/// same discrete Poisson problem solved exactly; docs/multigrid.md), multigrid otherwise.
+pub fn pressure_solver(kind: PressureSolverKind, grid: &Grid) -> PressureSolver {
+    match kind {
+        PressureSolverKind::Auto if grid.periodic_x && grid.periodic_y => PressureSolver::Fft,
+        PressureSolverKind::Auto | PressureSolverKind::Multigrid => PressureSolver::Multigrid,
+        PressureSolverKind::Fft => PressureSolver::Fft,
     }
 }
 
@@ -76,10 +78,10 @@ pub fn fluid_params(scene: &Scene) -> FluidParams {
     }
 }
 
-pub fn solver_params(scene: &Scene) -> SolverParams {
+pub fn solver_params(scene: &Scene, grid: &Grid) -> SolverParams {
     let s = &scene.solver;
     SolverParams {
-        pressure: s.pressure.into(),
+        pressure: pressure_solver(s.pressure, grid),
         tolerance: s.tolerance,
         max_cycles: s.max_cycles,
         pre_sweeps: s.pre_sweeps,

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSpec {
+    /// `auto` (the default: `fft` on a grid periodic on both axes, `multigrid` otherwise),
     /// `multigrid` (any boundaries) or `fft` (fully periodic grids only).
     #[serde(default)]
     pub pressure: PressureSolverKind,
@@ -62,7 +63,10 @@ impl Default for SolverSpec {
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum PressureSolverKind {
+    /// The cheapest exact path: the FFT solve on a fully periodic grid (it solves the same
+    /// discrete problem as multigrid, exactly), multigrid otherwise.
     #[default]
+    Auto,
     Multigrid,
     Fft,
 }
