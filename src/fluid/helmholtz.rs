@@ -14,14 +14,6 @@ pub(super) fn mg_params(solver: &SolverParams, abs_tol: f64) -> MgParams {
     }
 }
 
-pub(super) fn component_view(v: &StaggeredVelocity, comp: usize) -> ArrayView2<'_, f64> {
-    if comp == 0 {
-        v.u.view()
-    } else {
-        v.v.t()
-    }
-}
-
 pub(super) fn component_view_mut(v: &mut StaggeredVelocity, comp: usize) -> ArrayViewMut2<'_, f64> {
     if comp == 0 {
         v.u.view_mut()

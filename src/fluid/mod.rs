@@ -374,65 +374,67 @@ impl FluidSolver {
     /// The predictor u*: the Crank–Nicolson Helmholtz solves, or the explicit update.
     /// Returns max |uⁿ|.
     fn viscous_solve(&mut self, dt: f64, stats: &mut StepStats) -> f64 {
-        let cn_visc = self.has_viscosity(ViscousTreatment::CrankNicolson);
         let umax = self.vel.max_abs().max(1e-30);
-        self.star.u.assign(&self.vel.u);
-        self.star.v.assign(&self.vel.v);
+        if self.has_viscosity(ViscousTreatment::CrankNicolson) {
+            self.star.u.assign(&self.vel.u);
+            self.star.v.assign(&self.vel.v);
+            for comp in 0..2 {
+                self.helmholtz_component(comp, dt, umax, stats);
+            }
+        } else {
+            // Explicit: u* is the right-hand side at the free faces, and `fill_ghosts` sets
+            // every other position from those and the boundary data. A swap, not a copy:
+            // `assemble_rhs` rewrites every position of `rhs` next step.
+            std::mem::swap(&mut self.star, &mut self.rhs);
+        }
         for comp in 0..2 {
             let frame = self.frame(comp, &self.bc_star);
-            if cn_visc {
-                let c = 0.5 * self.nu() * dt;
-                let tol = self.solver.tolerance * umax;
-                let mg = &mut self.mg_uv.as_mut().expect("Helmholtz solvers built")[comp];
-                let max_cycles = self.solver.max_cycles;
-                let solve = if comp == 0 {
-                    helmholtz_solve::<false>(
-                        [&mut self.star.u, &mut self.res.u, &mut self.corr.u],
-                        &self.rhs.u,
-                        &frame,
-                        mg,
-                        c,
-                        tol,
-                        max_cycles,
-                    )
-                } else {
-                    helmholtz_solve::<true>(
-                        [&mut self.star.v, &mut self.res.v, &mut self.corr.v],
-                        &self.rhs.v,
-                        &frame,
-                        mg,
-                        c,
-                        tol,
-                        max_cycles,
-                    )
-                };
-                stats.helmholtz_cycles[comp] = solve.cycles;
-                stats.helmholtz_residual[comp] = solve.residual;
-                let (star, rhs) = if comp == 0 {
-                    (&mut self.star.u, &self.rhs.u)
-                } else {
-                    (&mut self.star.v, &self.rhs.v)
-                };
-                let width = star.ncols();
-                let rho_over_dt = self.params.density / dt;
-                let (rhs, star) = (flat(rhs), flat_mut(star));
-                self.relaxation
-                    .relax_implicit_part(comp, width, rhs, star, rho_over_dt);
-            } else {
-                let mut star = component_view_mut(&mut self.star, comp);
-                let rhs = component_view(&self.rhs, comp);
-                let positions = frame.face_positions();
-                for jj in 1..=frame.n_tang {
-                    for i in 0..positions {
-                        if frame.is_free(i, jj - 1) {
-                            star[[jj, i + 1]] = rhs[[jj, i + 1]];
-                        }
-                    }
-                }
-            }
             fill_ghosts(&mut component_view_mut(&mut self.star, comp), &frame);
         }
         umax
+    }
+
+    /// One component's Crank–Nicolson Helmholtz solve from the warm start uⁿ in `star`, the
+    /// driven faces' implicit part relaxed with them.
+    fn helmholtz_component(&mut self, comp: usize, dt: f64, umax: f64, stats: &mut StepStats) {
+        let frame = self.frame(comp, &self.bc_star);
+        let c = 0.5 * self.nu() * dt;
+        let tol = self.solver.tolerance * umax;
+        let mg = &mut self.mg_uv.as_mut().expect("Helmholtz solvers built")[comp];
+        let max_cycles = self.solver.max_cycles;
+        let solve = if comp == 0 {
+            helmholtz_solve::<false>(
+                [&mut self.star.u, &mut self.res.u, &mut self.corr.u],
+                &self.rhs.u,
+                &frame,
+                mg,
+                c,
+                tol,
+                max_cycles,
+            )
+        } else {
+            helmholtz_solve::<true>(
+                [&mut self.star.v, &mut self.res.v, &mut self.corr.v],
+                &self.rhs.v,
+                &frame,
+                mg,
+                c,
+                tol,
+                max_cycles,
+            )
+        };
+        stats.helmholtz_cycles[comp] = solve.cycles;
+        stats.helmholtz_residual[comp] = solve.residual;
+        let (star, rhs) = if comp == 0 {
+            (&mut self.star.u, &self.rhs.u)
+        } else {
+            (&mut self.star.v, &self.rhs.v)
+        };
+        let width = star.ncols();
+        let rho_over_dt = self.params.density / dt;
+        let (rhs, star) = (flat(rhs), flat_mut(star));
+        self.relaxation
+            .relax_implicit_part(comp, width, rhs, star, rho_over_dt);
     }
 
     /// Projection: −∇²φ = −(ρ/Δt)∇·u*, with φ = p_b^{n+½} − p_b^{n−½} at outlets, and the
