@@ -6,8 +6,9 @@ use std::ops::Range;
 
 use super::Model;
 use crate::boundary::InletFaces;
+use crate::fluid::ViscousTreatment;
 use crate::grid::Side;
-use crate::scene::{ConvectionSpec, InletProfile, OutletCondition, ViscousSpec};
+use crate::scene::{ConvectionSpec, InletProfile, OutletCondition};
 
 pub use super::structures::StructureEffect;
 /// The largest time step one effect tolerates, and why (one type for the whole crate).
@@ -61,10 +62,11 @@ pub enum Effect {
     Convection {
         scheme: ConvectionSpec,
     },
-    /// Viscous diffusion with μ > 0.
+    /// Viscous diffusion with μ > 0, in the treatment the run uses (`auto`: chosen from dt).
     Viscosity {
         mu: f64,
-        scheme: ViscousSpec,
+        treatment: ViscousTreatment,
+        auto: bool,
     },
     /// `f = value · cos(2π frequency t + phase)` over the domain, value ≠ 0 (dyn/cm³).
     BodyForce {
@@ -119,11 +121,22 @@ impl Effect {
                 ConvectionSpec::Upwind => "upwind-biased, explicit in time".to_string(),
                 _ => "centred skew-symmetric, explicit in time".to_string(),
             },
-            Effect::Viscosity { mu, scheme } => format!(
-                "μ = {mu} g/(cm·s), {}",
-                match scheme {
-                    ViscousSpec::Explicit => "explicit",
-                    ViscousSpec::CrankNicolson => "Crank–Nicolson (implicit)",
+            Effect::Viscosity {
+                mu,
+                treatment,
+                auto,
+            } => format!(
+                "μ = {mu} g/(cm·s), {}{}",
+                match treatment {
+                    ViscousTreatment::Explicit => "explicit (AB2)",
+                    ViscousTreatment::CrankNicolson => "Crank–Nicolson (implicit)",
+                },
+                match (auto, treatment) {
+                    (false, _) => "",
+                    (true, ViscousTreatment::Explicit) =>
+                        "; auto: dt is within half the explicit limit, so no Helmholtz solve",
+                    (true, ViscousTreatment::CrankNicolson) =>
+                        "; auto: dt is beyond half the explicit limit",
                 }
             ),
             Effect::BodyForce {
@@ -199,11 +212,10 @@ impl Effect {
             }
             Effect::Viscosity {
                 mu,
-                scheme: ViscousSpec::Explicit,
+                treatment: ViscousTreatment::Explicit,
+                ..
             } => Some(DtLimit {
-                // AB2 is stable for λΔt ∈ [−1, 0]; the largest eigenvalue of ν∇²_h is bounded by
-                // (4 + 16/3)ν/h² (Gershgorin, with the quadratic wall ghost), so ρh²/(10μ).
-                dt: h * h * model.fluid.density / (10.0 * mu),
+                dt: super::params::explicit_viscous_limit(model.fluid.density, *mu, h),
                 reason: format!("explicit viscosity (AB2) h²ρ/(10μ), h = {h} cm"),
             }),
             Effect::Structure(e) => e.limit(),

@@ -30,13 +30,13 @@ pub use structures::{combined_limits, StructureEffect, WallForce};
 pub use time_step::DtChoice;
 
 use crate::error::{Diagnostic, SceneError};
-use crate::fluid::{FluidParams, SolverParams};
+use crate::fluid::{FluidParams, SolverParams, ViscousTreatment};
 use crate::grid::{BoundaryConditions, Grid, Side};
 use crate::ib::forces::LagrangianForce;
 use crate::ib::Structure;
 use crate::open_vessel::OpenVessel;
 use crate::scene::validate::{t_end, validate};
-use crate::scene::{ConvectionSpec, LoadedScene, Scene, SideSpec, TimeStep};
+use crate::scene::{ConvectionSpec, LoadedScene, Scene, SideSpec, TimeStep, ViscousSpec};
 
 /// The largest time step one effect tolerates, and why (one type for the whole crate).
 pub use crate::ib::stability::DtLimit;
@@ -147,7 +147,8 @@ impl Model {
         let scene = &loaded.scene;
         let origin = loaded.origin.as_str();
         let grid = resolve_grid(scene);
-        let mut effects = fluid_effects(scene);
+        let viscous = params::viscous_treatment(scene, grid.h(), dt);
+        let mut effects = fluid_effects(scene, viscous);
         let mut bc = BoundaryConditions::periodic(grid.nx, grid.ny);
         for side in Side::ALL {
             let (sbc, mut side_effects) =
@@ -202,7 +203,7 @@ impl Model {
             steps,
             period: scene.time.period,
             effects,
-            fluid: fluid_params(scene),
+            fluid: fluid_params(scene, viscous),
             solver,
             max_unconverged_steps: scene.solver.max_unconverged_steps,
             ib,
@@ -318,7 +319,7 @@ fn resolve_grid(scene: &Scene) -> Grid {
 }
 
 /// Convection, viscosity and the body force, as the scene asks.
-fn fluid_effects(scene: &Scene) -> Vec<Effect> {
+fn fluid_effects(scene: &Scene, viscous: ViscousTreatment) -> Vec<Effect> {
     let mut effects = Vec::new();
     if scene.fluid.convection != ConvectionSpec::Off {
         effects.push(Effect::Convection {
@@ -328,7 +329,8 @@ fn fluid_effects(scene: &Scene) -> Vec<Effect> {
     if scene.fluid.viscosity > 0.0 {
         effects.push(Effect::Viscosity {
             mu: scene.fluid.viscosity,
-            scheme: scene.fluid.viscous,
+            treatment: viscous,
+            auto: scene.fluid.viscous == ViscousSpec::Auto,
         });
     }
     if let Some(f) = &scene.body_force {

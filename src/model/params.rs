@@ -11,11 +11,32 @@ use crate::scene::{
     OpenInletProfile, PressureSolverKind, Scene, ViscousSpec,
 };
 
-impl From<ViscousSpec> for ViscousTreatment {
-    fn from(v: ViscousSpec) -> Self {
-        match v {
-            ViscousSpec::Explicit => ViscousTreatment::Explicit,
-            ViscousSpec::CrankNicolson => ViscousTreatment::CrankNicolson,
+/// The explicit (AB2) viscous limit `ρh²/(10μ)`: AB2 is stable for `λΔt ∈ [−1, 0]`, and the
+/// largest eigenvalue of `ν∇²_h` is bounded by `(4 + 16/3)ν/h²` (Gershgorin, with the quadratic
+/// wall ghost).
+pub fn explicit_viscous_limit(density: f64, viscosity: f64, h: f64) -> f64 {
+    h * h * density / (10.0 * viscosity)
+}
+
+/// `viscous = "auto"` takes the explicit term while dt is at most this fraction of its limit
+/// (the half at which `check`'s limits are measured to stay bounded).
+pub const AUTO_EXPLICIT_VISCOUS_FRACTION: f64 = 0.5;
+
+/// The scene's `[fluid] viscous` at this step and grid: `auto` is explicit where
+/// `dt ≤ ½ ρh²/(10μ)` — no Helmholtz solve, a scene that needs none does not pay for one —
+/// and Crank–Nicolson otherwise.
+pub fn viscous_treatment(scene: &Scene, h: f64, dt: f64) -> ViscousTreatment {
+    let f = &scene.fluid;
+    match f.viscous {
+        ViscousSpec::Explicit => ViscousTreatment::Explicit,
+        ViscousSpec::CrankNicolson => ViscousTreatment::CrankNicolson,
+        ViscousSpec::Auto => {
+            let limit = explicit_viscous_limit(f.density, f.viscosity, h);
+            if f.viscosity > 0.0 && dt <= AUTO_EXPLICIT_VISCOUS_FRACTION * limit {
+                ViscousTreatment::Explicit
+            } else {
+                ViscousTreatment::CrankNicolson
+            }
         }
     }
 }
@@ -68,13 +89,13 @@ pub fn convection_scheme(c: ConvectionSpec) -> Option<ConvectionScheme> {
     }
 }
 
-pub fn fluid_params(scene: &Scene) -> FluidParams {
+pub fn fluid_params(scene: &Scene, viscous: ViscousTreatment) -> FluidParams {
     let f = &scene.fluid;
     FluidParams {
         density: f.density,
         viscosity: f.viscosity,
         convection: convection_scheme(f.convection),
-        viscous: f.viscous.into(),
+        viscous,
     }
 }
 

@@ -201,3 +201,50 @@ frequency = 2.0
     let m = model(periodic, &["body_force.frequency=0"]);
     assert!((m.velocity_scale() - 10.0 * 2.0 / 1.05).abs() < 1e-12);
 }
+
+/// `viscous = "auto"`: explicit up to half the explicit limit ρh²/(10μ), Crank–Nicolson
+/// above; `dt = "auto"` is chosen as if viscosity were implicit, so it is never bound by the
+/// limit that `auto` would only take on where it does not bind.
+#[test]
+fn auto_viscosity_is_explicit_only_where_dt_is_within_half_its_limit() {
+    let limit = (1.0f64 / 16.0).powi(2) * 1.05 / (10.0 * 0.25);
+    let treatment = |dt: f64| {
+        let m = model(
+            CHANNEL,
+            &["fluid.viscous=\"auto\"", &format!("time.dt={dt:e}")],
+        );
+        assert_eq!(m.fluid.viscous, treatment_of_effect(&m));
+        m.fluid.viscous
+    };
+    assert_eq!(treatment(0.25 * limit), ViscousTreatment::Explicit);
+    assert_eq!(treatment(0.5 * limit), ViscousTreatment::Explicit);
+    assert_eq!(treatment(0.51 * limit), ViscousTreatment::CrankNicolson);
+    assert_eq!(treatment(1.5 * limit), ViscousTreatment::CrankNicolson);
+    // With the explicit term the run reports its limit; with Crank–Nicolson none.
+    let explicit = model(
+        CHANNEL,
+        &[
+            "fluid.viscous=\"auto\"",
+            &format!("time.dt={:e}", 0.25 * limit),
+        ],
+    );
+    assert!((explicit.effects[1].dt_limit(&explicit).unwrap().dt - limit).abs() < 1e-15);
+    // dt = "auto" on the channel: bound by the convective CFL (h/U = 1.04e-2 s, 25× the
+    // viscous limit), so Crank–Nicolson.
+    let m = model(CHANNEL, &["fluid.viscous=\"auto\"", "time.dt=\"auto\""]);
+    assert!(m.dt > limit, "dt = {} bound by the viscous limit", m.dt);
+    assert_eq!(m.fluid.viscous, ViscousTreatment::CrankNicolson);
+    // Without viscosity there is nothing to treat.
+    let m = model(CHANNEL, &["fluid.viscous=\"auto\"", "fluid.viscosity=0"]);
+    assert!(!names(&m).contains(&"viscosity"));
+}
+
+fn treatment_of_effect(m: &Model) -> ViscousTreatment {
+    m.effects
+        .iter()
+        .find_map(|e| match e {
+            Effect::Viscosity { treatment, .. } => Some(*treatment),
+            _ => None,
+        })
+        .expect("a viscosity effect")
+}

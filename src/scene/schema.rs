@@ -144,11 +144,14 @@ pub enum ConvectionSpec {
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum ViscousSpec {
-    /// Adams–Bashforth 2; stable for dt < h²ρ/(4μ).
+    /// Adams–Bashforth 2; stable for dt < h²ρ/(10μ).
     Explicit,
     /// Crank–Nicolson, implicit Helmholtz solves by multigrid; no viscous limit.
-    #[default]
     CrankNicolson,
+    /// The cheaper of the two the step allows: explicit where dt is at most half the explicit
+    /// limit h²ρ/(10μ) (no Helmholtz solve), Crank–Nicolson otherwise.
+    #[default]
+    Auto,
 }
 
 /// Time stepping.
