@@ -372,10 +372,15 @@ impl FluidSolver {
     }
 
     /// The predictor u*: the Crank–Nicolson Helmholtz solves, or the explicit update.
-    /// Returns max |uⁿ|.
+    /// Returns max |uⁿ|, which only the Helmholtz stopping test reads (0 without one: no pass).
     fn viscous_solve(&mut self, dt: f64, stats: &mut StepStats) -> f64 {
-        let umax = self.vel.max_abs().max(1e-30);
-        if self.has_viscosity(ViscousTreatment::CrankNicolson) {
+        let cn_visc = self.has_viscosity(ViscousTreatment::CrankNicolson);
+        let umax = if cn_visc {
+            self.vel.max_abs().max(1e-30)
+        } else {
+            0.0
+        };
+        if cn_visc {
             self.star.u.assign(&self.vel.u);
             self.star.v.assign(&self.vel.v);
             for comp in 0..2 {
@@ -453,7 +458,15 @@ impl FluidSolver {
         }
         projection::divergence_scaled(grid, &self.star.u, &self.star.v, -rho / dt, &mut self.rhs_p);
         projection::add_dirichlet_data(grid, &self.bc, as_slices(&self.phi_b), &mut self.rhs_p);
-        let umax = self.star.max_abs().max(1e-30);
+        // |u*| scales the two stopping tests; without either (the FFT solve, no Helmholtz
+        // solve) the pass is skipped.
+        let needs_umax =
+            self.fft.is_none() || self.has_viscosity(ViscousTreatment::CrankNicolson);
+        let umax = if needs_umax {
+            self.star.max_abs().max(1e-30)
+        } else {
+            0.0
+        };
         let abs_tol = self.solver.tolerance * umax / grid.h() * rho / dt;
         // The Helmholtz stopping test is relative to |uⁿ|, unreachable from rest (|uⁿ| = 0):
         // judge its convergence against the larger of |uⁿ| and |u*| (no extra pass: both maxima
