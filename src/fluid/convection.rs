@@ -221,13 +221,14 @@ fn limited(qm: Option<f64>, q0: f64, q1: f64, q2: Option<f64>, vel: f64) -> f64 
         (q1, q0, q2)
     };
     let Some(far) = far else { return up };
-    let jump = down - up;
-    if jump == 0.0 {
+    // van Leer: ψ(r) = (r + |r|)/(1 + |r|) with r = (up − far)/jump, and the half slope
+    // ½ψ·jump is then the harmonic form below: zero unless the two differences share a sign
+    // (an extremum, or a flat side), one division instead of two.
+    let (back, jump) = (up - far, down - up);
+    if back * jump <= 0.0 {
         return up;
     }
-    let r = (up - far) / jump;
-    let psi = (r + r.abs()) / (1.0 + r.abs());
-    up + 0.5 * psi * jump
+    up + back * jump / (back + jump)
 }
 
 #[cfg(test)]
