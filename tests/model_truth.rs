@@ -71,3 +71,49 @@ fn a_changed_force_changes_check_and_the_run() {
         "the run must use the model's force objects: {ke} vs {ke_stiff}"
     );
 }
+
+/// The two `auto` choices (`[solver] pressure`, `[fluid] viscous`) are made once, in the model:
+/// what `check` prints is what the run does. The embedded default (periodic box, Δt far inside
+/// the explicit viscous limit) takes the FFT solve and the explicit viscous term, so its series
+/// shows no multigrid cycle and no Helmholtz sweep; with non-periodic sides the pressure goes
+/// to multigrid, and at a step beyond half the explicit limit viscosity to Crank–Nicolson.
+#[test]
+fn the_auto_solver_choices_check_prints_are_the_ones_the_run_takes() {
+    use ibvessel::fluid::{PressureSolver, ViscousTreatment};
+    let model_of = |scene: &str, sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        Model::from_scene(&load_scene(Path::new(scene), &sets).expect("scene")).expect("model")
+    };
+    let quick = [
+        "time.cycles=0.02",
+        "output.fields=false",
+        "output.plots=false",
+    ];
+    let model = model_of("cases/default.toml", &quick);
+    let text = describe_model(&model);
+    assert!(text.contains("solver: fft pressure (auto"), "{text}");
+    assert!(text.contains("explicit (AB2); auto"), "{text}");
+    assert_eq!(model.solver.pressure, PressureSolver::Fft);
+    assert_eq!(model.fluid.viscous, ViscousTreatment::Explicit);
+    let dir = tempfile::tempdir().unwrap();
+    let opts = RunOptions {
+        out_dir: dir.path().to_path_buf(),
+        quiet: true,
+        ..Default::default()
+    };
+    run(&model, &opts, &mut NoProgress).expect("run");
+    let series = ibvessel::compare::series::Series::read(&dir.path().join("series.csv"))
+        .expect("series.csv");
+    for column in ["pressure_cycles", "helmholtz_cycles"] {
+        let c = series.required(column).expect("column");
+        assert!(c.iter().all(|v| *v == 0.0), "{column}: {c:?}");
+    }
+    // Open boundaries: multigrid. A step of 0.6 × the explicit limit ρh²/(10μ) = 4.1e-2 s at
+    // h = 1/8: Crank–Nicolson.
+    let open = model_of("cases/open_pressure.toml", &["domain.cells=[32,96]"]);
+    assert_eq!(open.solver.pressure, PressureSolver::Multigrid);
+    assert!(describe_model(&open).contains("multigrid pressure (auto: the grid has non-periodic"));
+    let coarse_step = model_of("cases/default.toml", &["time.dt=2.5e-2"]);
+    assert_eq!(coarse_step.fluid.viscous, ViscousTreatment::CrankNicolson);
+    assert!(describe_model(&coarse_step).contains("Crank–Nicolson (implicit); auto"));
+}

@@ -127,9 +127,9 @@ pub fn describe_model(model: &Model) -> String {
     r
 }
 
-/// The pressure solver the run uses (and why, when `auto` chose it) and the stopping test.
+/// The pressure solver the run uses (and why, when `auto` chose it) and the stopping tests.
 fn solver_line(model: &Model) -> String {
-    use crate::fluid::PressureSolver;
+    use crate::fluid::{PressureSolver, ViscousTreatment};
     use crate::scene::PressureSolverKind;
     let sv = &model.solver;
     let chosen = match (model.scene.solver.pressure, sv.pressure) {
@@ -139,14 +139,22 @@ fn solver_line(model: &Model) -> String {
         (PressureSolverKind::Auto, _) => " (auto: the grid has non-periodic sides)",
         _ => "",
     };
-    match sv.pressure {
-        PressureSolver::Fft => format!(
-            "fft pressure{chosen}, exact; the Helmholtz sweeps stop at ≤ {:e}·U/h, ≤ {} cycles",
-            sv.tolerance, sv.max_cycles
+    let helmholtz =
+        model.fluid.viscous == ViscousTreatment::CrankNicolson && model.fluid.viscosity > 0.0;
+    let (tol, cycles) = (sv.tolerance, sv.max_cycles);
+    let tests = match (sv.pressure, helmholtz) {
+        (PressureSolver::Fft, false) => "exact, no iterative solve".to_string(),
+        (PressureSolver::Fft, true) => {
+            format!("exact; the Helmholtz sweeps stop at ≤ {tol:e}·U/h, ≤ {cycles} cycles")
+        }
+        (PressureSolver::Multigrid, h) => format!(
+            "stops at a divergence ≤ {tol:e}·U/h{}, ≤ {cycles} cycles",
+            if h {
+                " (also the Helmholtz sweeps)"
+            } else {
+                ""
+            }
         ),
-        PressureSolver::Multigrid => format!(
-            "multigrid pressure{chosen}, stops at a divergence ≤ {:e}·U/h (also the Helmholtz sweeps), ≤ {} cycles",
-            sv.tolerance, sv.max_cycles
-        ),
-    }
+    };
+    format!("{} pressure{chosen}, {tests}", sv.pressure.name())
 }

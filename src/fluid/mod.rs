@@ -460,8 +460,7 @@ impl FluidSolver {
         projection::add_dirichlet_data(grid, &self.bc, as_slices(&self.phi_b), &mut self.rhs_p);
         // |u*| scales the two stopping tests; without either (the FFT solve, no Helmholtz
         // solve) the pass is skipped.
-        let needs_umax =
-            self.fft.is_none() || self.has_viscosity(ViscousTreatment::CrankNicolson);
+        let needs_umax = self.fft.is_none() || self.has_viscosity(ViscousTreatment::CrankNicolson);
         let umax = if needs_umax {
             self.star.max_abs().max(1e-30)
         } else {
