@@ -7,6 +7,7 @@
 //! (realfft), complex FFTs along y (rustfft) on a transposed copy so each transform is
 //! contiguous; plans and all scratch are made in [`FftPoisson::new`].
 
+use ndarray::parallel::prelude::*;
 use ndarray::{ArrayView2, ArrayViewMut2};
 use num_complex::Complex;
 use rayon::prelude::*;
@@ -94,20 +95,22 @@ impl FftPoisson {
         let (nx, ny, nxc) = (self.nx, self.ny, self.nxc);
         assert_eq!(rhs.shape(), &[ny + 2, nx + 2]);
         assert_eq!(x.shape(), &[ny + 2, nx + 2]);
-        for (j, row) in self.real.chunks_exact_mut(nx).enumerate() {
-            for (r, v) in row.iter_mut().zip(rhs.row(j + 1).iter().skip(1)) {
-                *r = *v;
-            }
-        }
-        // Along x: one real transform per row.
+        // Along x: one real transform per row, each row copied in just before (while it is
+        // in cache), chunks of rows in parallel.
         let (r2c, c2r) = (&self.r2c, &self.c2r);
         let rc = chunk_len(ny);
         self.real
             .par_chunks_mut(nx * rc)
             .zip(self.spec.par_chunks_mut(nxc * rc))
             .zip(self.scratch.par_iter_mut())
-            .for_each(|((re, sp), scr)| {
-                for (a, b) in re.chunks_exact_mut(nx).zip(sp.chunks_exact_mut(nxc)) {
+            .enumerate()
+            .for_each(|(k, ((re, sp), scr))| {
+                let rows = re.chunks_exact_mut(nx).zip(sp.chunks_exact_mut(nxc));
+                for (l, (a, b)) in rows.enumerate() {
+                    let src = rhs.row(k * rc + l + 1);
+                    for (r, v) in a.iter_mut().zip(src.iter().skip(1)) {
+                        *r = *v;
+                    }
                     r2c.process_with_scratch(a, b, scr)
                         .expect("buffer lengths fixed at construction");
                 }
@@ -128,12 +131,19 @@ impl FftPoisson {
                 inv.process_with_scratch(s, scr);
             });
         transpose(&self.spec_t, &mut self.spec, nxc, ny);
+        // Back along x, each row written out with its periodic ghosts while in cache.
+        let mut interior = x.slice_mut(ndarray::s![1..=ny, ..]);
+        let x_rows = interior
+            .axis_chunks_iter_mut(ndarray::Axis(0), rc)
+            .into_par_iter();
         self.real
             .par_chunks_mut(nx * rc)
             .zip(self.spec.par_chunks_mut(nxc * rc))
             .zip(self.scratch.par_iter_mut())
-            .for_each(|((re, sp), scr)| {
-                for (a, b) in re.chunks_exact_mut(nx).zip(sp.chunks_exact_mut(nxc)) {
+            .zip(x_rows)
+            .for_each(|(((re, sp), scr), mut xs)| {
+                let rows = re.chunks_exact_mut(nx).zip(sp.chunks_exact_mut(nxc));
+                for ((a, b), mut dst) in rows.zip(xs.rows_mut()) {
                     // The spectrum is Hermitian up to round-off; c2r wants these exactly real.
                     b[0].im = 0.0;
                     if nx % 2 == 0 {
@@ -141,15 +151,13 @@ impl FftPoisson {
                     }
                     c2r.process_with_scratch(b, a, scr)
                         .expect("buffer lengths fixed at construction");
+                    for (v, r) in dst.iter_mut().skip(1).zip(a.iter()) {
+                        *v = *r;
+                    }
+                    dst[0] = a[nx - 1];
+                    dst[nx + 1] = a[0];
                 }
             });
-        for (j, row) in self.real.chunks_exact(nx).enumerate() {
-            for (v, r) in x.row_mut(j + 1).iter_mut().skip(1).zip(row) {
-                *v = *r;
-            }
-            x[[j + 1, 0]] = row[nx - 1];
-            x[[j + 1, nx + 1]] = row[0];
-        }
         for c in 0..nx + 2 {
             x[[0, c]] = x[[ny, c]];
             x[[ny + 1, c]] = x[[1, c]];
