@@ -139,8 +139,9 @@ fn solver_line(model: &Model) -> String {
         (PressureSolverKind::Auto, _) => " (auto: the grid has non-periodic sides)",
         _ => "",
     };
-    let helmholtz =
-        model.fluid.viscous == ViscousTreatment::CrankNicolson && model.fluid.viscosity > 0.0;
+    let helmholtz = model
+        .fluid
+        .treats_viscosity(ViscousTreatment::CrankNicolson);
     let (tol, cycles) = (sv.tolerance, sv.max_cycles);
     let tests = match (sv.pressure, helmholtz) {
         (PressureSolver::Fft, false) => "exact, no iterative solve".to_string(),

@@ -220,7 +220,7 @@ impl FluidSolver {
     }
 
     fn ensure_helmholtz(&mut self, dt: f64) -> Result<(), FluidError> {
-        if self.params.viscous != ViscousTreatment::CrankNicolson || self.params.viscosity == 0.0 {
+        if !self.has_viscosity(ViscousTreatment::CrankNicolson) {
             return Ok(());
         }
         if self.mg_uv.is_some() && self.helmholtz_dt == dt {
@@ -278,7 +278,7 @@ impl FluidSolver {
     }
 
     fn has_viscosity(&self, treatment: ViscousTreatment) -> bool {
-        self.params.viscous == treatment && self.params.viscosity > 0.0
+        self.params.treats_viscosity(treatment)
     }
 
     /// Convection and the viscous Laplacian of uⁿ.

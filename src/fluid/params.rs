@@ -39,6 +39,13 @@ pub struct FluidParams {
     pub viscous: ViscousTreatment,
 }
 
+impl FluidParams {
+    /// Whether the step has a viscous term and advances it by `treatment` (μ = 0: neither).
+    pub fn treats_viscosity(&self, treatment: ViscousTreatment) -> bool {
+        self.viscous == treatment && self.viscosity > 0.0
+    }
+}
+
 /// Linear-solver settings.
 #[derive(Clone, Debug)]
 pub struct SolverParams {
