@@ -58,6 +58,11 @@ const SCENES: &[(&str, &str)] = &[
     ("nan_dt", "time.dt = NaN"),
     ("inf_density", "fluid.density = inf"),
     ("huge_mass", "wall.mass: floating-point number overflowed"),
+    (
+        "stiff_aligned_curved",
+        "ib.stiff_mobility: \"aligned\" leaves the walls' saw-tooth to the explicit force, but \
+         curve \"left\" shows it to the kernel",
+    ),
     ("huge_dt", "s exceeds the run's length 1 s"),
     ("huge_cells", "expected at most 67108864 cells in all"),
     (

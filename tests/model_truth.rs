@@ -117,3 +117,37 @@ fn the_auto_solver_choices_check_prints_are_the_ones_the_run_takes() {
     assert_eq!(coarse_step.fluid.viscous, ViscousTreatment::CrankNicolson);
     assert!(describe_model(&coarse_step).contains("Crank–Nicolson (implicit); auto"));
 }
+
+/// `[ib] stiff_mobility`: `check` prints the choice and the measured saw-tooth visibility
+/// on each bending line, and the run computes with it (the model's setting is the run's; a
+/// changed setting changes the result).
+#[test]
+fn the_stiff_mobility_check_prints_is_the_one_the_run_takes() {
+    let model = |mobility: &str| {
+        let overrides = [
+            "time.cycles=0.003".to_string(),
+            "output.fields=false".to_string(),
+            "ib.scheme=\"stiff\"".to_string(),
+            format!("ib.stiff_mobility=\"{mobility}\""),
+        ];
+        let loaded = load_scene(Path::new("cases/normal_quick.toml"), &overrides).expect("scene");
+        Model::from_scene(&loaded).expect("model")
+    };
+    let (smoothed, aligned) = (model("smoothed"), model("aligned"));
+    let text = describe_model(&aligned);
+    assert!(
+        text.contains("stiff filter mobility aligned (a = 0.25, θ = 1); saw-tooth visibility"),
+        "{text}"
+    );
+    assert!(text.contains(": aligned with the grid;"), "{text}");
+    let text = describe_model(&smoothed);
+    assert!(
+        text.contains("stiff filter mobility smoothed (a = 0.1875, θ = 0.5)"),
+        "{text}"
+    );
+    let (ks, ka) = (
+        final_kinetic_energy(&smoothed),
+        final_kinetic_energy(&aligned),
+    );
+    assert!(ks != ka, "the mobility changed nothing: {ks} and {ka}");
+}

@@ -219,3 +219,54 @@ fn the_periodic_box_takes_the_fft_solve_and_multigrid_agrees_with_it() {
         );
     }
 }
+
+/// `[ib] stiff_mobility = "aligned"` leaves the saw-tooth of walls along grid lines to the
+/// explicit force (docs/ib.md §12, "Which mobility"): the fluid cannot see it there, and
+/// filtering it changes how the wall moves. The normal artery at 128×512, `stiff` at
+/// Δt = 5e-5 (1.3× the explicit bending limit) against the explicit scheme at 2e-5, first
+/// 0.05 s: measured 1.2e-3 cm apart in the diameter with `aligned`, 1.0e-2 cm with the default
+/// `smoothed`. Three runs, ≈ 20 s.
+#[test]
+fn the_aligned_mobility_follows_the_explicit_scheme_where_the_smoothed_one_does_not() {
+    let run = |scheme: &str, dt: &str, every: &str, mobility: &str| {
+        let (_, s) = run_scene(
+            "cases/normal.toml",
+            &[
+                "domain.cells=[128,512]",
+                "time.cycles=0.05",
+                "ib.penalty_stiffness=1e7",
+                "wall.initial_pressure=35",
+                "output.fields=false",
+                "output.plots=false",
+                "fluid.viscous=\"crank_nicolson\"",
+                &format!("ib.scheme=\"{scheme}\""),
+                &format!("ib.stiff_mobility=\"{mobility}\""),
+                &format!("time.dt={dt}"),
+                &format!("output.series_every={every}"),
+            ],
+        );
+        (col(&s, "t"), col(&s, "diameter"))
+    };
+    // All sampled every 1e-4 s.
+    let (t_ref, d_ref) = run("midpoint", "2e-5", "5", "smoothed");
+    let apart = |(t, d): (Vec<f64>, Vec<f64>)| {
+        assert_eq!(t.len(), t_ref.len());
+        let mut worst: f64 = 0.0;
+        for ((ta, tb), (a, b)) in t.iter().zip(&t_ref).zip(d.iter().zip(&d_ref)) {
+            assert!((ta - tb).abs() < 1e-9, "sample times {ta} and {tb}");
+            worst = worst.max((a - b).abs());
+        }
+        worst
+    };
+    let aligned = apart(run("stiff", "5e-5", "2", "aligned"));
+    let smoothed = apart(run("stiff", "5e-5", "2", "smoothed"));
+    println!(
+        "largest diameter difference against midpoint at 2e-5 (cm): stiff 5e-5 aligned \
+         {aligned:.3e}, smoothed {smoothed:.3e}"
+    );
+    assert!(aligned < 3e-3, "{aligned:e} cm");
+    assert!(
+        smoothed > 3.0 * aligned,
+        "{smoothed:e} against {aligned:e} cm"
+    );
+}

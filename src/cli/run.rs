@@ -12,6 +12,9 @@ use crate::simulation::interrupt::exit_status;
 use crate::simulation::{self, Interrupt, Progress, RunError, RunOptions, RunReport};
 
 pub fn run(args: &RunArgs) -> Result<u8, CliError> {
+    // First: resolving the model already works in parallel (the stiff filter measures each
+    // wall's saw-tooth visibility by spreading), which would fix the global pool's size.
+    start_threads(args.threads)?;
     if let Some(dir) = &args.resume {
         return resume(args, dir);
     }
@@ -36,7 +39,6 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
     crate::resources::guard(&model, &out_dir, args.force).map_err(CliError::input)?;
     crate::model::time_step::guard(&model, args.force)
         .map_err(|m| CliError::input(locate_key(&loaded, &overrides, "time.dt", m)))?;
-    start_threads(args.threads)?;
 
     // A folder that cannot be made (a file, a read-only parent) is bad input: exit 2.
     RunFolder::create(&out_dir).map_err(|e| {
@@ -58,7 +60,6 @@ fn resume(args: &RunArgs, dir: &Path) -> Result<u8, CliError> {
     let (c, path, note) = checkpoint::latest(dir).map_err(CliError::input)?;
     let model = model_of_checkpoint(dir, &path, &c)?;
     crate::resources::guard(&model, dir, args.force).map_err(CliError::input)?;
-    start_threads(args.threads)?;
     let resuming = format!(
         "ibvessel: resuming {} ({}) from {} at step {} of {} (t = {:.6} s)",
         model.name,

@@ -23,6 +23,7 @@ use crate::phase_times::{Phase, PhaseTimer};
 
 mod state;
 pub use super::scheme::IbScheme;
+use super::stiff::StiffMobility;
 use super::structure::coupling_points;
 pub use super::structure::Structure;
 pub use state::IbState;
@@ -161,7 +162,13 @@ impl IbSystem {
             );
         }
         Ok(IbSystem {
-            stiff: super::stiff::walls_for(scheme, &structures, kernel, fluid),
+            stiff: super::stiff::walls_for(
+                scheme,
+                StiffMobility::default(),
+                &structures,
+                kernel,
+                fluid,
+            ),
             structures,
             kernel,
             transfer,
@@ -174,6 +181,14 @@ impl IbSystem {
             steps: 0,
             timer: PhaseTimer::default(),
         })
+    }
+
+    /// The stiff filter with `mobility` along the walls (`[ib] stiff_mobility`; [`Self::new`]
+    /// takes the default). Nothing changes under the other schemes.
+    pub fn with_stiff_mobility(mut self, mobility: StiffMobility, fluid: &FluidSolver) -> Self {
+        let (scheme, kernel) = (self.scheme, self.kernel);
+        self.stiff = super::stiff::walls_for(scheme, mobility, &self.structures, kernel, fluid);
+        self
     }
 
     /// Convenience: one [`Structure::new`] per curve, all with the same penalty stiffness.

@@ -44,16 +44,18 @@ use super::stability::{
 use super::structure::Structure;
 use crate::fluid::FluidSolver;
 use crate::sparse_lu::SparseLu;
+pub use mobility::StiffMobility;
 use sprs::TriMat;
 
-/// The assumed wall mass as a fraction θ of the kernel's fluid mass `m_f`: the local model is
-/// stable for θ ≤ 1 (the true added mass of every mode is at least `m_f`), the margin covers
-/// the modes the kernel couples more strongly than a straight line of points
-/// (measured: docs/ib.md §12).
+/// The assumed wall mass as a fraction θ of the kernel's fluid mass `m_f` under the default
+/// `stiff_mobility = "smoothed"` ([`mobility`]): the local model is stable for θ ≤ 1 (the true
+/// added mass of every mode is at least `m_f`), the margin covers the modes the kernel couples
+/// more strongly than a straight line of points (measured: docs/ib.md §12).
 pub const ASSUMED_MASS_FRACTION: f64 = 0.5;
 
-/// Default weight `a` of the mobility's smoothing along the curve, `G = [a, 1 − 2a, a]`: the
-/// saw-tooth, which the fluid barely sees, gets `(1 − 4a)² = 1/16` of the implicit treatment.
+/// Weight `a` of the mobility's smoothing along the curve under the default
+/// `stiff_mobility = "smoothed"` ([`mobility`]), `G = [a, 1 − 2a, a]`: the saw-tooth gets
+/// `(1 − 4a)² = 1/16` of the implicit treatment.
 /// Measured (docs/ib.md §12): a = 0 (purely local) makes the wall leak more and the
 /// convergence first order at practical Δt; a = 1/4 (saw-tooth fully explicit) is unstable
 /// beyond 8× the explicit bending limit; a = 3/16 is stable to 64× and second order.
@@ -140,15 +142,20 @@ impl StiffWall {
         }
     }
 
-    /// `m_a = θ ρ h/Σφ²` for this kernel.
+    /// `m_a = θ ρ h/Σφ²` for this kernel, θ = [`ASSUMED_MASS_FRACTION`].
     pub fn kernel_mass(density: f64, h: f64, kernel: KernelKind) -> f64 {
+        ASSUMED_MASS_FRACTION * Self::fluid_mass(density, h, kernel)
+    }
+
+    /// `m_f = ρ h/Σφ²`, the fluid mass per unit length the kernel couples a point to.
+    pub fn fluid_mass(density: f64, h: f64, kernel: KernelKind) -> f64 {
         let ctx = StabilityContext {
             density,
             h,
             kernel,
             ds_min: h,
         };
-        ASSUMED_MASS_FRACTION * ctx.fluid_mass()
+        ctx.fluid_mass()
     }
 
     /// The target stiffness point `k` contributes to the implicit matrix (0 if explicit).
@@ -502,9 +509,11 @@ pub fn stiff_dt_limits(
 }
 
 /// One [`StiffWall`] per structure under [`IbScheme::Stiff`], none otherwise; the assumed
-/// mass from the fluid's density, the mesh width and the kernel.
+/// mass `θ m_f` from the fluid's density, the mesh width and the kernel, θ and the smoothing
+/// from `mobility` (`[ib] stiff_mobility`).
 pub fn walls_for(
     scheme: IbScheme,
+    mobility: StiffMobility,
     structures: &[Structure],
     kernel: KernelKind,
     fluid: &FluidSolver,
@@ -512,12 +521,18 @@ pub fn walls_for(
     if scheme != IbScheme::Stiff {
         return Vec::new();
     }
-    let m_a = StiffWall::kernel_mass(fluid.params.density, fluid.grid.h(), kernel);
+    let m_f = StiffWall::fluid_mass(fluid.params.density, fluid.grid.h(), kernel);
     structures
         .iter()
-        .map(|s| StiffWall::new(&s.curve, s.penalty.as_ref(), m_a))
+        .map(|s| {
+            let m_a = mobility.mass_fraction() * m_f;
+            let mut wall = StiffWall::new(&s.curve, s.penalty.as_ref(), m_a);
+            wall.mobility_smoothing = mobility.smoothing();
+            wall
+        })
         .collect()
 }
 
+pub mod mobility;
 #[cfg(test)]
 mod tests;

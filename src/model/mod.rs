@@ -167,10 +167,14 @@ impl Model {
         let structures = crate::structures::build(scene, &grid)
             .map_err(|(key, message)| resolve_error(origin, &key, message))?;
         let ib = IbParams::from_scene(scene, grid.h(), dt);
+        let visibility = structures::saw_tooth_visibilities(&ib, &grid, &bc, &structures);
+        structures::check_stiff_mobility(&ib, &visibility, &structures)
+            .map_err(|message| resolve_error(origin, "ib.stiff_mobility", message))?;
         effects.extend(structures::structure_effects(
             scene.fluid.density,
             &ib,
             &grid,
+            &visibility,
             &structures,
         ));
         let (inlet_waveform, pressure_waveform) =

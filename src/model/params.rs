@@ -119,6 +119,8 @@ pub struct IbParams {
     pub penalty_stiffness: f64,
     /// The penalty-stretch guard's bound on |Y − X| (cm): `[ib] max_stretch` · h.
     pub max_stretch: f64,
+    /// The stiff filter's mobility along the walls (`[ib] stiff_mobility`).
+    pub stiff_mobility: crate::ib::stiff::StiffMobility,
 }
 
 impl IbParams {
@@ -134,6 +136,7 @@ impl IbParams {
                 .max_stretch
                 .unwrap_or(crate::scene::schema::DEFAULT_MAX_STRETCH)
                 * h,
+            stiff_mobility: spec.stiff_mobility,
         }
     }
 }

@@ -5,9 +5,13 @@ use std::sync::Arc;
 
 use super::effects::Effect;
 use super::IbParams;
-use crate::grid::Grid;
+use crate::grid::{BoundaryConditions, Grid};
+use crate::ib::coupling::normal_faces_active;
 use crate::ib::forces::{build_forces, LagrangianForce, PenaltyMass};
 use crate::ib::stability::{DtLimit, StabilityContext};
+use crate::ib::stiff::mobility::{saw_tooth_visibility, SAW_TOOTH_VISIBILITY_LIMIT};
+use crate::ib::stiff::StiffMobility;
+use crate::ib::transfer::TransferGrid;
 use crate::ib::IbScheme;
 use crate::structures::Structures;
 
@@ -100,7 +104,15 @@ impl StructureEffect {
 }
 
 /// One effect per force present on each curve, with the limit the IB estimates give.
-pub fn structure_effects(density: f64, ib: &IbParams, grid: &Grid, s: &Structures) -> Vec<Effect> {
+/// `visibility`: per curve, its saw-tooth visibility under the stiff scheme
+/// ([`saw_tooth_visibilities`]).
+pub fn structure_effects(
+    density: f64,
+    ib: &IbParams,
+    grid: &Grid,
+    visibility: &[Option<f64>],
+    s: &Structures,
+) -> Vec<Effect> {
     let (penalty_k, scheme) = (ib.penalty_stiffness, ib.scheme);
     let kernel = ib.kernel.kernel();
     let mut out = Vec::new();
@@ -116,8 +128,11 @@ pub fn structure_effects(density: f64, ib: &IbParams, grid: &Grid, s: &Structure
         let penalty = PenaltyMass::from_curve(curve, penalty_k);
         let stiff_damping_limit =
             crate::ib::stiff::explicit_damping_limit(curve, penalty.as_ref(), &context);
+        let mobility = visibility[index].map_or(String::new(), |v| {
+            format!("; {}", ib.stiff_mobility.describe(v))
+        });
         let detail = format!(
-            "{} points{}, ds ≥ {:.3e} cm, {} kernel",
+            "{} points{}, ds ≥ {:.3e} cm, {} kernel{mobility}",
             curve.len(),
             if tethered > 0 {
                 format!(" ({tethered} tethered at their reference positions)")
@@ -151,6 +166,50 @@ pub fn structure_effects(density: f64, ib: &IbParams, grid: &Grid, s: &Structure
         }
     }
     out
+}
+
+/// Per curve under the stiff scheme (else `None`), how much of a saw-tooth force the kernel
+/// passes to the fluid and back ([`saw_tooth_visibility`], at the initial positions).
+pub fn saw_tooth_visibilities(
+    ib: &IbParams,
+    grid: &Grid,
+    bc: &BoundaryConditions,
+    s: &Structures,
+) -> Vec<Option<f64>> {
+    if ib.scheme != IbScheme::Stiff {
+        return vec![None; s.curves.len()];
+    }
+    let transfer = TransferGrid::new(grid, normal_faces_active(bc));
+    let kernel = ib.kernel.kernel();
+    s.curves
+        .iter()
+        .map(|c| Some(saw_tooth_visibility(&transfer, grid, kernel, &c.x, &c.ds)))
+        .collect()
+}
+
+/// `aligned` leaves the saw-tooth explicit, which is unstable where the kernel sees it:
+/// refused for such a curve, with the measured visibility.
+pub fn check_stiff_mobility(
+    ib: &IbParams,
+    visibility: &[Option<f64>],
+    s: &Structures,
+) -> Result<(), String> {
+    if ib.stiff_mobility != StiffMobility::Aligned {
+        return Ok(());
+    }
+    for (curve, v) in s.curves.iter().zip(visibility) {
+        // A NaN visibility (an unmeasurable curve) is refused too.
+        if let Some(v) = v.filter(|v| v.is_nan() || *v >= SAW_TOOTH_VISIBILITY_LIMIT) {
+            return Err(format!(
+                "\"aligned\" leaves the walls' saw-tooth to the explicit force, but curve \"{}\" \
+                 shows it to the kernel (saw-tooth visibility {v:.1e}, not below {:.0e}: a wall \
+                 oblique to the grid, curved, open-ended or not spaced half a cell); use \
+                 \"smoothed\" (docs/ib.md §12)",
+                curve.name, SAW_TOOTH_VISIBILITY_LIMIT
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A force of stiffness k moves the fluid within the kernel's reach (mass m_f) at up to

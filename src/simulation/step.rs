@@ -428,7 +428,7 @@ fn build_ib(model: &Model, fluid: &FluidSolver) -> Result<Option<IbSystem>, RunE
         fluid,
         &model.solver,
     )
-    .map(Some)
+    .map(|ib| Some(ib.with_stiff_mobility(model.ib.stiff_mobility, fluid)))
     .map_err(|e| RunError::Failed(e.to_string()))
 }
 

@@ -24,6 +24,11 @@ pub struct IbSpec {
     /// fraction of h (default [`DEFAULT_MAX_STRETCH`]).
     #[serde(default)]
     pub max_stretch: Option<f64>,
+    /// Under `stiff`: the filter's mobility along the walls, `smoothed` (default, any wall) or
+    /// `aligned` (walls along grid lines, points half a cell apart: the saw-tooth the kernel
+    /// cannot see is left explicit; docs/ib.md §12, "Which mobility").
+    #[serde(default)]
+    pub stiff_mobility: crate::ib::stiff::StiffMobility,
 }
 
 /// Default `[ib] max_stretch` (in h): 0.5 h. Measured: the default scene reaches between 0.1 h
@@ -45,6 +50,7 @@ impl Default for IbSpec {
             scheme: IbSchemeSpec::default(),
             penalty_stiffness: None,
             max_stretch: None,
+            stiff_mobility: Default::default(),
         }
     }
 }

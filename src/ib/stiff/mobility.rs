@@ -1,0 +1,194 @@
+//! The mobility the stiff filter assumes along a curve (docs/ib.md §12, "Which mobility"):
+//! `[ib] stiff_mobility`.
+//!
+//! The filter predicts where the wall goes under its own force over the step with a mobility
+//! `G/m_a` along the curve, `G = [a, 1 − 2a, a]`, `m_a = θ m_f`. How much of the saw-tooth
+//! (neighbouring points moving in opposition) that mobility contains decides both stability
+//! and accuracy:
+//! - `smoothed` (default): the saw-tooth gets `(1 − 4a)² = 1/16` of the implicit treatment
+//!   (a = 3/16) and θ = ½. Needed where the kernel *sees* the saw-tooth (walls oblique to the
+//!   grid or curved, open ends): leaving it explicit there is unstable.
+//! - `aligned`: a = 1/4 (the saw-tooth left to the explicit force) and θ = 1, the bound of the
+//!   local model. For walls along grid lines with their points half a cell apart, where the
+//!   kernel cannot see the saw-tooth at all (the alternating forces cancel on every grid node)
+//!   and filtering it only changes how the wall moves: on the paper's grid at Δt = 5e-5 the
+//!   first cycle's diameter change is 1.7 % from the explicit run at the paper's Δt instead
+//!   of 12.6 %. The model refuses it for a curve whose [`saw_tooth_visibility`] is not below
+//!   [`SAW_TOOTH_VISIBILITY_LIMIT`].
+
+use super::{ASSUMED_MASS_FRACTION, MOBILITY_SMOOTHING};
+use crate::grid::Grid;
+use crate::ib::kernels::Kernel;
+use crate::ib::transfer::{SpreadStrategy, TransferGrid, TransferScratch};
+
+/// `aligned` needs a saw-tooth visibility below this. Measured (docs/ib.md §12): the vessel's
+/// walls 1.7e-4 (32×128) and 4e-4 (256×1024); circles of 2.5 to 32 cells' radius 5e-3 to 6e-3
+/// (where leaving the saw-tooth explicit is unstable at 2× the bending limit).
+pub const SAW_TOOTH_VISIBILITY_LIMIT: f64 = 1e-3;
+
+/// `[ib] stiff_mobility`: the stiff filter's mobility along the walls.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StiffMobility {
+    /// a = 3/16, θ = ½: any wall.
+    #[default]
+    Smoothed,
+    /// a = 1/4, θ = 1: walls whose saw-tooth the kernel does not see.
+    Aligned,
+}
+
+impl StiffMobility {
+    pub fn name(self) -> &'static str {
+        match self {
+            StiffMobility::Smoothed => "smoothed",
+            StiffMobility::Aligned => "aligned",
+        }
+    }
+
+    /// Weight `a` of the smoothing `G = [a, 1 − 2a, a]` along the curve.
+    pub fn smoothing(self) -> f64 {
+        match self {
+            StiffMobility::Smoothed => MOBILITY_SMOOTHING,
+            StiffMobility::Aligned => 0.25,
+        }
+    }
+
+    /// θ in the assumed mass `m_a = θ m_f`.
+    pub fn mass_fraction(self) -> f64 {
+        match self {
+            StiffMobility::Smoothed => ASSUMED_MASS_FRACTION,
+            StiffMobility::Aligned => 1.0,
+        }
+    }
+
+    /// One line for `check`: the choice and the curve's measured visibility.
+    pub fn describe(self, visibility: f64) -> String {
+        let aligned = visibility < SAW_TOOTH_VISIBILITY_LIMIT;
+        let verdict = match (self, aligned) {
+            (_, false) => "seen by the kernel",
+            (StiffMobility::Aligned, true) => "aligned with the grid",
+            (StiffMobility::Smoothed, true) => {
+                "aligned with the grid: `ib.stiff_mobility = \"aligned\"` would leave it explicit"
+            }
+        };
+        format!(
+            "stiff filter mobility {} (a = {}, θ = {}); saw-tooth visibility {visibility:.1e}: {verdict}",
+            self.name(),
+            self.smoothing(),
+            self.mass_fraction()
+        )
+    }
+}
+
+/// How much of a saw-tooth force along the curve the fluid receives and hands back, relative
+/// to a uniform force: `max_k |(−1)^k (JS s)_k| / |(JS 1)_k|` over the points and both
+/// components, `J S` the interpolation of the spread force. 0 for a curve along a grid line
+/// with the points half a cell apart (by the partition of unity the alternating forces cancel
+/// on every grid node); an open curve's ends and a closed curve with an odd number of points
+/// see it.
+pub fn saw_tooth_visibility(
+    transfer: &TransferGrid,
+    grid: &Grid,
+    kernel: &dyn Kernel,
+    x: &[[f64; 2]],
+    ds: &[f64],
+) -> f64 {
+    let n = x.len();
+    if n < 2 {
+        return f64::INFINITY;
+    }
+    let (mut fu, mut fv) = (grid.u_array(), grid.v_array());
+    let mut scratch = TransferScratch::new();
+    let mut force = vec![[0.0; 2]; n];
+    let mut back = vec![[0.0; 2]; n];
+    let sign = |k: usize| if k % 2 == 0 { 1.0 } else { -1.0 };
+    let mut response = |c: usize, alternating: bool| -> Vec<f64> {
+        for (k, f) in force.iter_mut().enumerate() {
+            *f = [0.0; 2];
+            f[c] = if alternating { sign(k) } else { 1.0 };
+        }
+        fu.fill(0.0);
+        fv.fill(0.0);
+        let strategy = SpreadStrategy::default();
+        let (u, v) = (fu.view_mut(), fv.view_mut());
+        transfer.spread_with(kernel, x, &force, ds, u, v, &mut scratch, strategy);
+        transfer.interpolate(kernel, fu.view(), fv.view(), x, &mut back);
+        back.iter().map(|b| b[c]).collect()
+    };
+    let mut worst: f64 = 0.0;
+    for c in 0..2 {
+        let uniform = response(c, false);
+        let alternating = response(c, true);
+        for (k, (a, u)) in alternating.iter().zip(&uniform).enumerate() {
+            let v = (sign(k) * a / u).abs();
+            worst = if v.is_nan() {
+                f64::INFINITY
+            } else {
+                worst.max(v)
+            };
+        }
+    }
+    worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ib::kernels::KernelKind;
+
+    const N: usize = 64;
+
+    fn periodic_box() -> (Grid, TransferGrid) {
+        let grid = Grid::new([0.0, 1.0], [0.0, 1.0], [N, N], [true, true]);
+        let transfer = TransferGrid::new(&grid, [[false; 2]; 2]);
+        (grid, transfer)
+    }
+
+    /// A vertical line at `x` closed through the periodic wrap, of `n` evenly spaced points.
+    fn vertical_line(x: f64, n: usize) -> Vec<[f64; 2]> {
+        (0..n).map(|k| [x, (k as f64 + 0.3) / n as f64]).collect()
+    }
+
+    fn visibility(kernel: KernelKind, x: &[[f64; 2]]) -> f64 {
+        let (grid, transfer) = periodic_box();
+        let ds = vec![1.0 / x.len() as f64; x.len()];
+        saw_tooth_visibility(&transfer, &grid, kernel.kernel(), x, &ds)
+    }
+
+    #[test]
+    fn a_wall_along_a_grid_line_hides_its_saw_tooth_from_every_kernel() {
+        // Points half a cell apart along a grid line: by the partition of unity the
+        // alternating forces cancel on every node, at any offset across the line.
+        for kernel in [
+            KernelKind::Cosine4,
+            KernelKind::Peskin4,
+            KernelKind::Roma3,
+            KernelKind::Bao6,
+        ] {
+            for x in [0.3, 0.3 + 0.37 / N as f64] {
+                let v = visibility(kernel, &vertical_line(x, 2 * N));
+                assert!(v < 1e-12, "{kernel:?} at x = {x}: {v:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn curved_unevenly_spaced_or_open_walls_show_their_saw_tooth() {
+        let h = 1.0 / N as f64;
+        let circle = crate::ib::Curve::circle("c", [0.51, 0.49], 10.0 * h, 0.5 * h);
+        let shown = [
+            ("circle of 10 cells' radius", circle.x.clone()),
+            ("line, 0.43 cells apart", vertical_line(0.3, 150)),
+        ];
+        for (what, x) in shown {
+            let v = visibility(KernelKind::Cosine4, &x);
+            assert!(v > SAW_TOOTH_VISIBILITY_LIMIT, "{what}: {v:e}");
+        }
+        // An open line: its ends see the saw-tooth.
+        let (grid, transfer) = periodic_box();
+        let x: Vec<[f64; 2]> = vertical_line(0.3, 2 * N)[..40].to_vec();
+        let ds = vec![0.5 * h; x.len()];
+        let v = saw_tooth_visibility(&transfer, &grid, KernelKind::Cosine4.kernel(), &x, &ds);
+        assert!(v > SAW_TOOTH_VISIBILITY_LIMIT, "open line: {v:e}");
+    }
+}
