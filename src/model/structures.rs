@@ -132,7 +132,7 @@ pub fn structure_effects(
             format!("; {}", ib.stiff_mobility.describe(v))
         });
         let detail = format!(
-            "{} points{}, ds ≥ {:.3e} cm, {} kernel{mobility}",
+            "{} points{}, ds ≥ {:.3e} cm, {} kernel",
             curve.len(),
             if tethered > 0 {
                 format!(" ({tethered} tethered at their reference positions)")
@@ -151,7 +151,18 @@ pub fn structure_effects(
         if let Some(p) = penalty {
             forces.push(WallForce::PenaltyMass(p));
         }
-        for force in forces {
+        // The mobility shapes the bending filter: said once per curve, on its bending line (or
+        // its first line, for a curve of holders only).
+        let said_at = forces
+            .iter()
+            .position(|f| f.name() == "bending")
+            .unwrap_or(0);
+        for (i, force) in forces.into_iter().enumerate() {
+            let detail = if i == said_at {
+                format!("{detail}{mobility}")
+            } else {
+                detail.clone()
+            };
             out.push(Effect::Structure(StructureEffect {
                 curve: index,
                 structure: curve.name.clone(),
@@ -160,7 +171,7 @@ pub fn structure_effects(
                 scheme,
                 stiff_target_limit: stiff_target_limit.clone(),
                 stiff_damping_limit: stiff_damping_limit.clone(),
-                detail: detail.clone(),
+                detail,
                 initial_speed,
             }));
         }

@@ -14,7 +14,9 @@
 //!   and filtering it only changes how the wall moves: on the paper's grid at Δt = 5e-5 the
 //!   first cycle's diameter change is 1.7 % from the explicit run at the paper's Δt instead
 //!   of 12.6 %. The model refuses it for a curve whose [`saw_tooth_visibility`] is not below
-//!   [`SAW_TOOTH_VISIBILITY_LIMIT`].
+//!   [`SAW_TOOTH_VISIBILITY_LIMIT`]. Stable over one cycle there, not over three: the
+//!   penalty-stretch guard stopped the run at t = 2.14 s, its diastolic speeds growing from
+//!   the first diastole on (docs/validation.md).
 
 use super::{ASSUMED_MASS_FRACTION, MOBILITY_SMOOTHING};
 use crate::grid::Grid;
@@ -33,7 +35,8 @@ pub enum StiffMobility {
     /// a = 3/16, θ = ½: any wall.
     #[default]
     Smoothed,
-    /// a = 1/4, θ = 1: walls whose saw-tooth the kernel does not see.
+    /// a = 1/4, θ = 1: walls whose saw-tooth the kernel does not see; single-cycle runs (it
+    /// drifts unstable over three cycles on the paper's grid).
     Aligned,
 }
 

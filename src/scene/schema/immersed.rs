@@ -26,7 +26,8 @@ pub struct IbSpec {
     pub max_stretch: Option<f64>,
     /// Under `stiff`: the filter's mobility along the walls, `smoothed` (default, any wall) or
     /// `aligned` (walls along grid lines, points half a cell apart: the saw-tooth the kernel
-    /// cannot see is left explicit; docs/ib.md §12, "Which mobility").
+    /// cannot see is left explicit; stable over one cycle, not over three on the paper's grid;
+    /// docs/ib.md §12, "Which mobility").
     #[serde(default)]
     pub stiff_mobility: crate::ib::stiff::StiffMobility,
 }
