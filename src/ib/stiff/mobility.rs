@@ -24,8 +24,9 @@ use crate::ib::kernels::Kernel;
 use crate::ib::transfer::{SpreadStrategy, TransferGrid, TransferScratch};
 
 /// `aligned` needs a saw-tooth visibility below this. Measured (docs/ib.md §12): the vessel's
-/// walls 1.7e-4 (32×128) and 1.8e-4 (256×1024); circles of 2.5 to 32 cells' radius 5e-3 to 6e-3
-/// (4.6e-3 at 10 cells in the unit test; where leaving the saw-tooth explicit is unstable at 2× the bending limit).
+/// walls 1.7e-4 (32×128) and 1.8e-4 (256×1024); circles of 2.5 to 32 cells' radius 5e-3 to
+/// 6e-3 (4.6e-3 at 10 cells in the unit test), where leaving the saw-tooth explicit is
+/// unstable at 2× the bending limit.
 pub const SAW_TOOTH_VISIBILITY_LIMIT: f64 = 1e-3;
 
 /// `[ib] stiff_mobility`: the stiff filter's mobility along the walls.
