@@ -220,7 +220,10 @@ impl FluidSolver {
     }
 
     fn ensure_helmholtz(&mut self, dt: f64) -> Result<(), FluidError> {
-        if !self.has_viscosity(ViscousTreatment::CrankNicolson) {
+        if !self
+            .params
+            .treats_viscosity(ViscousTreatment::CrankNicolson)
+        {
             return Ok(());
         }
         if self.mg_uv.is_some() && self.helmholtz_dt == dt {
@@ -277,10 +280,6 @@ impl FluidSolver {
         Ok(stats)
     }
 
-    fn has_viscosity(&self, treatment: ViscousTreatment) -> bool {
-        self.params.treats_viscosity(treatment)
-    }
-
     /// Convection and the viscous Laplacian of uⁿ.
     fn explicit_terms(&mut self) {
         self.fill_velocity_ghosts();
@@ -327,8 +326,10 @@ impl FluidSolver {
             ab: ab(self.conv_prev.is_some()),
             lap_ab: ab(self.lap_prev.is_some()),
             convection: self.params.convection.is_some(),
-            explicit_viscosity: self.has_viscosity(ViscousTreatment::Explicit),
-            cn_viscosity: self.has_viscosity(ViscousTreatment::CrankNicolson),
+            explicit_viscosity: self.params.treats_viscosity(ViscousTreatment::Explicit),
+            cn_viscosity: self
+                .params
+                .treats_viscosity(ViscousTreatment::CrankNicolson),
         };
         for comp in 0..2 {
             let frame = self.frame(comp, &self.bc);
@@ -374,7 +375,9 @@ impl FluidSolver {
     /// The predictor u*: the Crank–Nicolson Helmholtz solves, or the explicit update.
     /// Returns max |uⁿ|, which only the Helmholtz stopping test reads (0 without one: no pass).
     fn viscous_solve(&mut self, dt: f64, stats: &mut StepStats) -> f64 {
-        let cn_visc = self.has_viscosity(ViscousTreatment::CrankNicolson);
+        let cn_visc = self
+            .params
+            .treats_viscosity(ViscousTreatment::CrankNicolson);
         let umax = if cn_visc {
             self.vel.max_abs().max(1e-30)
         } else {
@@ -460,7 +463,10 @@ impl FluidSolver {
         projection::add_dirichlet_data(grid, &self.bc, as_slices(&self.phi_b), &mut self.rhs_p);
         // |u*| scales the two stopping tests; without either (the FFT solve, no Helmholtz
         // solve) the pass is skipped.
-        let needs_umax = self.fft.is_none() || self.has_viscosity(ViscousTreatment::CrankNicolson);
+        let needs_umax = self.fft.is_none()
+            || self
+                .params
+                .treats_viscosity(ViscousTreatment::CrankNicolson);
         let umax = if needs_umax {
             self.star.max_abs().max(1e-30)
         } else {
@@ -525,7 +531,9 @@ impl FluidSolver {
     /// boundary pressure and strain become the next step's old values.
     fn update_pressure(&mut self, dt: f64) {
         let grid = &self.grid;
-        let cn_visc = self.has_viscosity(ViscousTreatment::CrankNicolson);
+        let cn_visc = self
+            .params
+            .treats_viscosity(ViscousTreatment::CrankNicolson);
         let cvisc = if cn_visc { 0.5 * self.nu() * dt } else { 0.0 };
         projection::update_pressure(grid, &self.phi, cvisc, &mut self.p);
         if self.bc.pressure_singular() {
@@ -555,7 +563,7 @@ impl FluidSolver {
                 .get_or_insert_with(|| StaggeredVelocity::zeros(grid));
             std::mem::swap(prev, &mut self.conv);
         }
-        if self.has_viscosity(ViscousTreatment::Explicit) {
+        if self.params.treats_viscosity(ViscousTreatment::Explicit) {
             let prev = self
                 .lap_prev
                 .get_or_insert_with(|| StaggeredVelocity::zeros(grid));

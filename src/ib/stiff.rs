@@ -142,11 +142,6 @@ impl StiffWall {
         }
     }
 
-    /// `m_a = θ ρ h/Σφ²` for this kernel, θ = [`ASSUMED_MASS_FRACTION`].
-    pub fn kernel_mass(density: f64, h: f64, kernel: KernelKind) -> f64 {
-        ASSUMED_MASS_FRACTION * Self::fluid_mass(density, h, kernel)
-    }
-
     /// `m_f = ρ h/Σφ²`, the fluid mass per unit length the kernel couples a point to.
     pub fn fluid_mass(density: f64, h: f64, kernel: KernelKind) -> f64 {
         let ctx = StabilityContext {
