@@ -306,50 +306,94 @@ where
     K: Fn(usize, &mut [f64]) -> f64 + Sync,
 {
     use rayon::prelude::*;
-    let nn = f.n_normal;
-    let nt = f.n_tang;
-    let positions = f.face_positions();
     out.par_chunks_mut(width)
         .enumerate()
         .with_min_len(crate::grid::par_min_rows(width))
         .map(|(r, row)| {
-            let base = r * width;
-            if !T {
-                let jj = r;
-                if jj == 0 || jj > nt {
-                    row.fill(0.0);
-                    return 0.0;
-                }
-                let lo = if f.is_free(0, jj - 1) { 1 } else { 2 };
-                let hi = if f.periodic_normal || f.is_free(nn, jj - 1) {
-                    positions
-                } else {
-                    nn
-                };
-                row[..lo].fill(0.0);
-                row[hi + 1..].fill(0.0);
-                return kernel(base + lo, &mut row[lo..=hi]);
-            }
-            let ii = r;
-            if ii == 0 || ii > positions {
-                row.fill(0.0);
-                return 0.0;
-            }
-            let i = ii - 1;
-            row[..1].fill(0.0);
-            row[nt + 1..].fill(0.0);
-            if f.periodic_normal || (i != 0 && i != nn) {
-                return kernel(base + 1, &mut row[1..=nt]);
-            }
             let mut m = 0.0f64;
-            for jj in 1..=nt {
-                if f.is_free(i, jj - 1) {
-                    m = m.max(kernel(base + jj, &mut row[jj..=jj]));
+            row_runs::<T>(r, width, f, |range, free| {
+                if free {
+                    m = m.max(kernel(r * width + range.start, &mut row[range]));
                 } else {
-                    row[jj] = 0.0;
+                    row[range].fill(0.0);
                 }
-            }
+            });
             m
         })
         .reduce(|| 0.0, f64::max)
+}
+
+/// [`par_free_runs`] over two arrays of the same layout at once: `kernel(start, run, side)`
+/// fills the run of `out` and may read and write the same positions of `side` (a history
+/// updated in place). Positions that are not free are zeroed in `out` and left alone in
+/// `side`.
+pub fn par_free_runs_with<const T: bool, K>(
+    out: &mut [f64],
+    side: &mut [f64],
+    width: usize,
+    f: &ComponentFrame,
+    kernel: K,
+) where
+    K: Fn(usize, &mut [f64], &mut [f64]) + Sync,
+{
+    use rayon::prelude::*;
+    out.par_chunks_mut(width)
+        .zip(side.par_chunks_mut(width))
+        .enumerate()
+        .with_min_len(crate::grid::par_min_rows(width))
+        .for_each(|(r, (row, side_row))| {
+            row_runs::<T>(r, width, f, |range, free| {
+                if free {
+                    let start = r * width + range.start;
+                    kernel(start, &mut row[range.clone()], &mut side_row[range]);
+                } else {
+                    row[range].fill(0.0);
+                }
+            });
+        });
+}
+
+/// Splits memory row `r` (of `width` stored values, orientation `T`) into ranges that are
+/// visited in order: `visit(range, true)` for each run of free faces, `visit(range, false)`
+/// for the stored positions between them (prescribed faces, ghosts). In the transposed
+/// orientation an edge memory row that may mix free and prescribed faces is split face by
+/// face.
+#[inline(always)]
+fn row_runs<const T: bool>(
+    r: usize,
+    width: usize,
+    f: &ComponentFrame,
+    mut visit: impl FnMut(std::ops::Range<usize>, bool),
+) {
+    let nn = f.n_normal;
+    let nt = f.n_tang;
+    let positions = f.face_positions();
+    if !T {
+        let jj = r;
+        if jj == 0 || jj > nt {
+            return visit(0..width, false);
+        }
+        let lo = if f.is_free(0, jj - 1) { 1 } else { 2 };
+        let hi = if f.periodic_normal || f.is_free(nn, jj - 1) {
+            positions
+        } else {
+            nn
+        };
+        visit(0..lo, false);
+        visit(hi + 1..width, false);
+        return visit(lo..hi + 1, true);
+    }
+    let ii = r;
+    if ii == 0 || ii > positions {
+        return visit(0..width, false);
+    }
+    let i = ii - 1;
+    visit(0..1, false);
+    visit(nt + 1..width, false);
+    if f.periodic_normal || (i != 0 && i != nn) {
+        return visit(1..nt + 1, true);
+    }
+    for jj in 1..=nt {
+        visit(jj..jj + 1, f.is_free(i, jj - 1));
+    }
 }

@@ -8,7 +8,7 @@
 //!   second-order extrapolation limited by van Leer's limiter (TVD); first-order upwind where
 //!   the far upwind value lies beyond the ghost layer. Dissipative where the solution is rough.
 
-use super::component::{par_free_faces, par_free_runs, ComponentFrame, Map};
+use super::component::{par_free_runs, ComponentFrame, Map};
 use crate::grid::SideBc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,34 +17,78 @@ pub enum ConvectionScheme {
     Upwind,
 }
 
-/// `out = (u·∇)a` at every free face of `a`; zero at prescribed faces and ghosts.
+/// The convective term `(u·∇)a` of one component, evaluated run by run where it is consumed
+/// (the predictor's right-hand side), so that it is never stored as a whole array.
 ///
 /// `a` is the component (flat, memory rows of `wa`), `b` the other component (rows of `wb`),
-/// both read in `a`'s frame through [`Map`]`<T>`; `out` has `a`'s layout. `cross` (same
-/// layout) is scratch: the upwind form keeps there the fluxes between memory rows, each
-/// shared by the faces on either side of its interface.
-#[allow(clippy::too_many_arguments)]
-pub fn convection<const T: bool>(
+/// both read in `a`'s frame through [`Map`]`<T>`. The upwind form shares the fluxes between
+/// memory rows through `cross` (same layout as `a`), filled beforehand by
+/// [`cross_fluxes`]; the centred form does not read it.
+pub struct Convection<'a, const T: bool> {
+    fluxes: Fluxes<'a, T>,
+    scheme: ConvectionScheme,
+    cross: &'a [f64],
+}
+
+impl<'a, const T: bool> Convection<'a, T> {
+    pub fn new(
+        a: &'a [f64],
+        wa: usize,
+        b: &'a [f64],
+        wb: usize,
+        f: &'a ComponentFrame<'a>,
+        scheme: ConvectionScheme,
+        cross: &'a [f64],
+    ) -> Self {
+        Convection {
+            fluxes: Fluxes::new(a, wa, b, wb, f),
+            scheme,
+            cross,
+        }
+    }
+
+    /// `out[q] = (u·∇)a` at the free faces `start..start + out.len()`, a run of one memory
+    /// row (or part of one) as [`super::component::par_free_runs`] visits them. A run cut in
+    /// pieces gives the same values bit for bit: the interface at a cut is recomputed from the
+    /// same data.
+    #[inline(always)]
+    pub fn run(&self, start: usize, out: &mut [f64]) {
+        match self.scheme {
+            ConvectionScheme::Centered => self.fluxes.centered_run(start, out),
+            ConvectionScheme::Upwind => self.fluxes.upwind_run(self.cross, start, out),
+        }
+    }
+}
+
+/// The upwind form's fluxes through the interfaces between memory rows, above (u) or right
+/// of (v) each free face, into `cross` at the face's flat index: each is shared by the faces
+/// on either side of its interface, so [`Convection::run`] makes 2 limiter calls per face
+/// instead of 3. Nothing to do for the centred form.
+pub fn cross_fluxes<const T: bool>(
     a: &[f64],
     wa: usize,
     b: &[f64],
     wb: usize,
     f: &ComponentFrame,
     scheme: ConvectionScheme,
-    out: &mut [f64],
     cross: &mut [f64],
 ) {
-    let fluxes = Fluxes::<T> {
-        a,
-        b,
-        f,
-        ma: Map::<T> { width: wa },
-        mb: Map::<T> { width: wb },
-    };
-    match scheme {
-        ConvectionScheme::Centered => centered::<T>(&fluxes, out),
-        ConvectionScheme::Upwind => upwind::<T>(&fluxes, out, cross),
+    if scheme != ConvectionScheme::Upwind {
+        return;
     }
+    let fl = Fluxes::<T>::new(a, wa, b, wb, f);
+    let width = wa;
+    par_free_runs::<T, _>(cross, width, f, |start, run| {
+        let (r, p0) = (start / width, start % width);
+        for (q, o) in run.iter_mut().enumerate() {
+            *o = if !T {
+                fl.upwind_above(r, p0 + q, start + q)
+            } else {
+                fl.upwind_right(r, start + q)
+            };
+        }
+        0.0
+    });
 }
 
 /// What the convective fluxes of one component read, in its frame.
@@ -56,7 +100,17 @@ struct Fluxes<'a, const T: bool> {
     mb: Map<T>,
 }
 
-impl<const T: bool> Fluxes<'_, T> {
+impl<'a, const T: bool> Fluxes<'a, T> {
+    fn new(a: &'a [f64], wa: usize, b: &'a [f64], wb: usize, f: &'a ComponentFrame<'a>) -> Self {
+        Fluxes {
+            a,
+            b,
+            f,
+            ma: Map::<T> { width: wa },
+            mb: Map::<T> { width: wb },
+        }
+    }
+
     /// The transporting velocity `b` at the flux point above tangential row `m` (between
     /// rows `m` and `m + 1`) of normal column `ii`.
     #[inline(always)]
@@ -110,45 +164,30 @@ impl<const T: bool> Fluxes<'_, T> {
     }
 }
 
-/// The upwind form over runs of free faces. Each interface is computed once and shared by
-/// the two faces beside it: those along a memory row within the run, those between memory
-/// rows in a first pass into `cross` (at the flat index of the face below or left of the
-/// interface). Same values, in the same arithmetic, as computing every interface for each
-/// face: the output is identical bit for bit, with 2 limiter calls per face instead of 3.
-fn upwind<const T: bool>(fl: &Fluxes<'_, T>, out: &mut [f64], cross: &mut [f64]) {
-    let f = fl.f;
-    let (sn, st) = (fl.ma.sn(), fl.ma.st());
-    let width = fl.ma.width;
-    let (ihn, iht) = (1.0 / f.h_normal, 1.0 / f.h_tang);
-    // The interface between memory rows above/right of each free face.
-    par_free_runs::<T, _>(cross, width, f, |start, run| {
-        let (r, p0) = (start / width, start % width);
-        for (q, o) in run.iter_mut().enumerate() {
-            *o = if !T {
-                fl.upwind_above(r, p0 + q, start + q)
-            } else {
-                fl.upwind_right(r, start + q)
-            };
-        }
-        0.0
-    });
-    let cross = &*cross;
-    // An edge column (the first or last face of a non-periodic normal axis) may be free in
-    // one tangential row and prescribed in the next (outlet segments): its interfaces with
-    // the previous memory row are computed here, not looked up.
-    let edge = |ii: usize| !f.periodic_normal && (ii == 1 || ii == f.n_normal + 1);
-    par_free_runs::<T, _>(out, width, f, |start, run| {
+impl<const T: bool> Fluxes<'_, T> {
+    /// The upwind form over a run of free faces: the interfaces along the memory row are
+    /// carried from face to face, those between memory rows read from `cross`
+    /// ([`cross_fluxes`]). An edge column (the first or last face of a non-periodic normal
+    /// axis) may be free in one tangential row and prescribed in the next (outlet segments):
+    /// its interfaces with the previous memory row are computed here, not looked up.
+    #[inline(always)]
+    fn upwind_run(&self, cross: &[f64], start: usize, out: &mut [f64]) {
+        let f = self.f;
+        let (sn, st) = (self.ma.sn(), self.ma.st());
+        let width = self.ma.width;
+        let (ihn, iht) = (1.0 / f.h_normal, 1.0 / f.h_tang);
+        let edge = |ii: usize| !f.periodic_normal && (ii == 1 || ii == f.n_normal + 1);
         let (r, p0) = (start / width, start % width);
         if !T {
             // Memory row = frame row jj; the run goes along the normal axis.
             let jj = r;
-            let mut left = fl.upwind_right(p0 - 1, start - sn);
-            for (q, o) in run.iter_mut().enumerate() {
+            let mut left = self.upwind_right(p0 - 1, start - sn);
+            for (q, o) in out.iter_mut().enumerate() {
                 let (ii, k) = (p0 + q, start + q);
-                let right = fl.upwind_right(ii, k);
+                let right = self.upwind_right(ii, k);
                 let top = cross[k];
                 let bottom = if jj == 1 || edge(ii) {
-                    fl.upwind_above(jj - 1, ii, k - st)
+                    self.upwind_above(jj - 1, ii, k - st)
                 } else {
                     cross[k - st]
                 };
@@ -159,13 +198,13 @@ fn upwind<const T: bool>(fl: &Fluxes<'_, T>, out: &mut [f64], cross: &mut [f64])
             // Memory row = frame column ii; the run goes along the tangential axis.
             let ii = r;
             let left_computed = ii == 1 || edge(ii - 1);
-            let mut bottom = fl.upwind_above(p0 - 1, ii, start - st);
-            for (q, o) in run.iter_mut().enumerate() {
+            let mut bottom = self.upwind_above(p0 - 1, ii, start - st);
+            for (q, o) in out.iter_mut().enumerate() {
                 let (jj, k) = (p0 + q, start + q);
-                let top = fl.upwind_above(jj, ii, k);
+                let top = self.upwind_above(jj, ii, k);
                 let right = cross[k];
                 let left = if left_computed {
-                    fl.upwind_right(ii - 1, k - sn)
+                    self.upwind_right(ii - 1, k - sn)
                 } else {
                     cross[k - sn]
                 };
@@ -173,35 +212,38 @@ fn upwind<const T: bool>(fl: &Fluxes<'_, T>, out: &mut [f64], cross: &mut [f64])
                 bottom = top;
             }
         }
-        0.0
-    });
-}
+    }
 
-/// Morinishi's skew-symmetric form, face by face.
-fn centered<const T: bool>(fl: &Fluxes<'_, T>, out: &mut [f64]) {
-    let f = fl.f;
-    let a = fl.a;
-    let ihn = 1.0 / f.h_normal;
-    let iht = 1.0 / f.h_tang;
-    let (sn, st) = (fl.ma.sn(), fl.ma.st());
-    par_free_faces::<T, true, _>(out, fl.ma.width, f, |jj, ii, _| {
-        let k = fl.ma.at(jj, ii);
-        let a0 = a[k];
-        let ae = a[k + sn];
-        let aw = a[k - sn];
-        let an = a[k + st];
-        let as_ = a[k - st];
-        let ua_r = 0.5 * (a0 + ae);
-        let ua_l = 0.5 * (aw + a0);
-        let vb_t = fl.v_above(jj, ii);
-        let vb_b = fl.v_above(jj - 1, ii);
-        let at = fl.side_above(jj, ii).unwrap_or(0.5 * (a0 + an));
-        let ab = fl.side_above(jj - 1, ii).unwrap_or(0.5 * (as_ + a0));
-        let div = (ua_r * ua_r - ua_l * ua_l) * ihn + (vb_t * at - vb_b * ab) * iht;
-        let adv = 0.5 * (ua_r * (ae - a0) + ua_l * (a0 - aw)) * ihn
-            + 0.5 * (vb_t * (an - a0) + vb_b * (a0 - as_)) * iht;
-        (0.5 * (div + adv), 0.0)
-    });
+    /// Morinishi's skew-symmetric form over a run of free faces.
+    #[inline(always)]
+    fn centered_run(&self, start: usize, out: &mut [f64]) {
+        let f = self.f;
+        let a = self.a;
+        let ihn = 1.0 / f.h_normal;
+        let iht = 1.0 / f.h_tang;
+        let (sn, st) = (self.ma.sn(), self.ma.st());
+        let width = self.ma.width;
+        let (r, p0) = (start / width, start % width);
+        for (q, o) in out.iter_mut().enumerate() {
+            let (jj, ii) = if T { (p0 + q, r) } else { (r, p0 + q) };
+            let k = start + q;
+            let a0 = a[k];
+            let ae = a[k + sn];
+            let aw = a[k - sn];
+            let an = a[k + st];
+            let as_ = a[k - st];
+            let ua_r = 0.5 * (a0 + ae);
+            let ua_l = 0.5 * (aw + a0);
+            let vb_t = self.v_above(jj, ii);
+            let vb_b = self.v_above(jj - 1, ii);
+            let at = self.side_above(jj, ii).unwrap_or(0.5 * (a0 + an));
+            let ab = self.side_above(jj - 1, ii).unwrap_or(0.5 * (as_ + a0));
+            let div = (ua_r * ua_r - ua_l * ua_l) * ihn + (vb_t * at - vb_b * ab) * iht;
+            let adv = 0.5 * (ua_r * (ae - a0) + ua_l * (a0 - aw)) * ihn
+                + 0.5 * (vb_t * (an - a0) + vb_b * (a0 - as_)) * iht;
+            *o = 0.5 * (div + adv);
+        }
+    }
 }
 
 /// The prescribed tangential value of `side` at `node`, if it is prescribed there.

@@ -71,16 +71,19 @@ pub struct FluidSolver {
     strain_now: SideValues,
     strain_prev: SideValues,
     has_strain_prev: bool,
-    conv_prev: Option<StaggeredVelocity>,
-    lap_prev: Option<StaggeredVelocity>,
+    /// The explicit terms' Adams–Bashforth history `E = −N + νL` (explicit viscosity) or
+    /// `−N` (Crank–Nicolson) at the free faces: Eⁿ⁻¹ when a step starts, rewritten in place
+    /// with Eⁿ by the predictor.
+    history: StaggeredVelocity,
+    /// Whether `history` holds a previous step's terms (false from rest and after
+    /// [`Self::set_velocity`]: the first step is forward Euler in them).
+    has_history: bool,
     // Scratch.
-    conv: StaggeredVelocity,
-    lap: StaggeredVelocity,
     star: StaggeredVelocity,
     rhs: StaggeredVelocity,
     res: StaggeredVelocity,
-    /// The Helmholtz solve's scratch; before it, in `explicit_terms`, the upwind
-    /// convection's fluxes between memory rows (nothing is kept across the phases).
+    /// The Helmholtz solve's scratch; before it, from `explicit_terms` to the predictor, the
+    /// upwind convection's fluxes between memory rows (nothing is kept across the steps).
     corr: StaggeredVelocity,
     /// Boundary data at n + 1 with the slip-corrected tangential velocities.
     bc_star: BoundaryConditions,
@@ -126,8 +129,8 @@ impl FluidSolver {
             phi: grid.cell_array(),
             rhs_p: grid.cell_array(),
             vel: zeros.clone(),
-            conv: zeros.clone(),
-            lap: zeros.clone(),
+            history: zeros.clone(),
+            has_history: false,
             star: zeros.clone(),
             rhs: zeros.clone(),
             res: zeros.clone(),
@@ -139,8 +142,6 @@ impl FluidSolver {
             strain_prev: p_boundary.clone(),
             has_strain_prev: false,
             p_boundary,
-            conv_prev: None,
-            lap_prev: None,
             mg_p,
             fft,
             mg_uv: None,
@@ -196,8 +197,9 @@ impl FluidSolver {
         self.vel.u.assign(&vel.u);
         self.vel.v.assign(&vel.v);
         self.fill_velocity_ghosts();
-        self.conv_prev = None;
-        self.lap_prev = None;
+        self.history.u.fill(0.0);
+        self.history.v.fill(0.0);
+        self.has_history = false;
     }
 
     /// Sets the pressure at n − ½.
@@ -280,35 +282,29 @@ impl FluidSolver {
         Ok(stats)
     }
 
-    /// Convection and the viscous Laplacian of uⁿ.
+    /// The velocity's ghosts at n, and the upwind convection's fluxes between memory rows
+    /// (into `corr`, free until the viscous solve); the rest of the explicit terms is
+    /// evaluated inside the predictor, where it is consumed.
     fn explicit_terms(&mut self) {
         self.fill_velocity_ghosts();
+        let Some(scheme) = self.params.convection else {
+            return;
+        };
         let grid = &self.grid;
         let (wu, wv) = (grid.nx + 3, grid.nx + 2);
         let fu = ComponentFrame::u(grid, &self.bc);
         let fv = ComponentFrame::v(grid, &self.bc);
         let (u, v) = (flat(&self.vel.u), flat(&self.vel.v));
-        if let Some(scheme) = self.params.convection {
-            let (cu, cv) = (&mut self.conv.u, &mut self.conv.v);
-            // `corr` is the Helmholtz solve's scratch, free until `viscous_solve`: here it
-            // holds the convective fluxes between memory rows.
-            let (xu, xv) = (flat_mut(&mut self.corr.u), flat_mut(&mut self.corr.v));
-            rayon::join(
-                || convection::convection::<false>(u, wu, v, wv, &fu, scheme, flat_mut(cu), xu),
-                || convection::convection::<true>(v, wv, u, wu, &fv, scheme, flat_mut(cv), xv),
-            );
-        }
-        if self.params.viscosity > 0.0 {
-            let (lu, lv) = (&mut self.lap.u, &mut self.lap.v);
-            rayon::join(
-                || viscous::laplacian::<false>(u, wu, &fu, flat_mut(lu)),
-                || viscous::laplacian::<true>(v, wv, &fv, flat_mut(lv)),
-            );
-        }
+        let (xu, xv) = (flat_mut(&mut self.corr.u), flat_mut(&mut self.corr.v));
+        rayon::join(
+            || convection::cross_fluxes::<false>(u, wu, v, wv, &fu, scheme, xu),
+            || convection::cross_fluxes::<true>(v, wv, u, wu, &fv, scheme, xv),
+        );
     }
 
     /// The predictor's right-hand side in each component's frame, with the pressure at
-    /// n − ½ and its boundary values.
+    /// n − ½ and its boundary values, the explicit terms evaluated on the way and their
+    /// history advanced.
     fn predictor_rhs(&mut self, dt: f64, force: Option<&StaggeredVelocity>) {
         let grid = &self.grid;
         let (wu, wv, wp) = (grid.nx + 3, grid.nx + 2, grid.nx + 2);
@@ -318,46 +314,59 @@ impl FluidSolver {
             as_slices(&self.p_boundary),
             &mut self.p.view_mut(),
         );
-        let ab = |prev: bool| if prev { [1.5, -0.5] } else { [1.0, 0.0] };
         let coef = predictor::Coefficients {
             dt,
             rho: self.params.density,
             nu: self.nu(),
-            ab: ab(self.conv_prev.is_some()),
-            lap_ab: ab(self.lap_prev.is_some()),
-            convection: self.params.convection.is_some(),
+            ab: if self.has_history {
+                [1.5, -0.5]
+            } else {
+                [1.0, 0.0]
+            },
             explicit_viscosity: self.params.treats_viscosity(ViscousTreatment::Explicit),
             cn_viscosity: self
                 .params
                 .treats_viscosity(ViscousTreatment::CrankNicolson),
         };
-        for comp in 0..2 {
-            let frame = self.frame(comp, &self.bc);
-            let inputs = predictor::Inputs {
-                width: if comp == 0 { wu } else { wv },
-                a: comp_slice(&self.vel, comp),
-                p: flat(&self.p),
-                p_width: wp,
-                conv: comp_slice(&self.conv, comp),
-                conv_prev: self.conv_prev.as_ref().map(|v| comp_slice(v, comp)),
-                lap: comp_slice(&self.lap, comp),
-                lap_prev: self.lap_prev.as_ref().map(|v| comp_slice(v, comp)),
-                force: force.map(|v| comp_slice(v, comp)),
-            };
-            let width = inputs.width;
+        let scheme = self.params.convection;
+        let fu = ComponentFrame::u(grid, &self.bc);
+        let fv = ComponentFrame::v(grid, &self.bc);
+        let (u, v, p) = (flat(&self.vel.u), flat(&self.vel.v), flat(&self.p));
+        let force_of = |comp| force.map(|q| comp_slice(q, comp));
+        let inputs_u = predictor::Inputs::<false> {
+            width: wu,
+            a: u,
+            p,
+            p_width: wp,
+            convection: scheme.map(|s| {
+                convection::Convection::new(u, wu, v, wv, &fu, s, flat(&self.corr.u))
+            }),
+            force: force_of(0),
+        };
+        let (hu, ru) = (flat_mut(&mut self.history.u), flat_mut(&mut self.rhs.u));
+        predictor::assemble_rhs::<false>(&fu, &coef, inputs_u, hu, ru);
+        let inputs_v = predictor::Inputs::<true> {
+            width: wv,
+            a: v,
+            p,
+            p_width: wp,
+            convection: scheme.map(|s| {
+                convection::Convection::new(v, wv, u, wu, &fv, s, flat(&self.corr.v))
+            }),
+            force: force_of(1),
+        };
+        let (hv, rv) = (flat_mut(&mut self.history.v), flat_mut(&mut self.rhs.v));
+        predictor::assemble_rhs::<true>(&fv, &coef, inputs_v, hv, rv);
+        let rho_over_dt = coef.rho / dt;
+        for (comp, frame, width) in [(0, &fu, wu), (1, &fv, wv)] {
+            let un = comp_slice(&self.vel, comp);
             let rhs = flat_mut(if comp == 0 {
                 &mut self.rhs.u
             } else {
                 &mut self.rhs.v
             });
-            if comp == 0 {
-                predictor::assemble_rhs::<false>(&frame, &coef, inputs, rhs);
-            } else {
-                predictor::assemble_rhs::<true>(&frame, &coef, inputs, rhs);
-            }
-            let un = comp_slice(&self.vel, comp);
             self.relaxation
-                .apply(comp, Some(&frame), width, un, rhs, coef.rho / dt);
+                .apply(comp, Some(frame), width, un, rhs, rho_over_dt);
         }
     }
 
@@ -554,21 +563,11 @@ impl FluidSolver {
         );
     }
 
-    /// The multistep (AB2) history: this step's explicit terms become the previous ones.
+    /// The multistep (AB2) history: the predictor has written this step's explicit terms,
+    /// which the next step reads as the previous ones (when there are any).
     fn shift_history(&mut self) {
-        let grid = &self.grid;
-        if self.params.convection.is_some() {
-            let prev = self
-                .conv_prev
-                .get_or_insert_with(|| StaggeredVelocity::zeros(grid));
-            std::mem::swap(prev, &mut self.conv);
-        }
-        if self.params.treats_viscosity(ViscousTreatment::Explicit) {
-            let prev = self
-                .lap_prev
-                .get_or_insert_with(|| StaggeredVelocity::zeros(grid));
-            std::mem::swap(prev, &mut self.lap);
-        }
+        self.has_history = self.params.convection.is_some()
+            || self.params.treats_viscosity(ViscousTreatment::Explicit);
     }
 
     fn frame<'a>(&self, comp: usize, bc: &'a BoundaryConditions) -> ComponentFrame<'a> {

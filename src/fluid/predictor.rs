@@ -1,75 +1,139 @@
-//! The explicit right-hand side of the momentum predictor, assembled row by row in parallel.
+//! The momentum predictor's right-hand side, assembled run by run in parallel together with
+//! the explicit terms it consumes: the convective term and the viscous Laplacian of uⁿ are
+//! evaluated where they are used and never stored, and their Adams–Bashforth history is one
+//! array per component, read and rewritten in place.
 
-use super::component::{par_free_faces, par_free_runs, ComponentFrame, Map};
+use super::component::{par_free_faces, par_free_runs_with, ComponentFrame, Map};
+use super::convection::Convection;
+use super::viscous::laplacian_run;
 
 /// Time-stepping weights of one step.
 pub struct Coefficients {
     pub dt: f64,
     pub rho: f64,
     pub nu: f64,
-    /// Adams–Bashforth weights of the convective term at n and n − 1.
+    /// Adams–Bashforth weights of the explicit terms at n and n − 1 (`[1, 0]` without a
+    /// history).
     pub ab: [f64; 2],
-    /// The same for the explicit viscous term.
-    pub lap_ab: [f64; 2],
-    pub convection: bool,
     pub explicit_viscosity: bool,
     pub cn_viscosity: bool,
 }
 
 /// The fields the right-hand side reads, flat in the component's storage (memory rows of
 /// `width`, oriented as [`Map`]`<T>`), except the pressure whose rows have `p_width`.
-pub struct Inputs<'a> {
+pub struct Inputs<'a, const T: bool> {
     pub width: usize,
+    /// uⁿ with its ghosts filled.
     pub a: &'a [f64],
     /// Pressure at n − ½ (cell-centred, ghosts filled).
     pub p: &'a [f64],
     pub p_width: usize,
-    pub conv: &'a [f64],
-    pub conv_prev: Option<&'a [f64]>,
-    pub lap: &'a [f64],
-    pub lap_prev: Option<&'a [f64]>,
+    pub convection: Option<Convection<'a, T>>,
     pub force: Option<&'a [f64]>,
 }
 
-/// `rhs = aⁿ + Δt [−N^{n+½} − ∇p^{n−½}/ρ + (viscous part) + f/ρ]` at the free faces, zero
-/// elsewhere. The viscous part is `ν (3/2 Lⁿ − 1/2 Lⁿ⁻¹)` (explicit) or `ν/2 Lⁿ`
-/// (Crank–Nicolson, whose implicit half is solved afterwards).
+/// `rhs = aⁿ + Δt [3/2 Eⁿ − 1/2 Eⁿ⁻¹ − ∇p^{n−½}/ρ + f/ρ] (+ Δt ν/2 Lⁿ)` at the free faces,
+/// zero elsewhere, where `E = −N + νL` with the viscous term explicit, `E = −N` with
+/// Crank–Nicolson (whose `ν/2 Lⁿ` is not extrapolated and whose implicit half is solved
+/// afterwards). `history` holds Eⁿ⁻¹ at the free faces on entry and Eⁿ on return.
 pub fn assemble_rhs<const T: bool>(
     f: &ComponentFrame,
     c: &Coefficients,
-    inp: Inputs,
+    inp: Inputs<T>,
+    history: &mut [f64],
     rhs: &mut [f64],
 ) {
-    let grad = 1.0 / (f.h_normal * c.rho);
     let width = inp.width;
+    let m = Map::<T> { width };
     let mp = Map::<T> { width: inp.p_width };
-    let spn = mp.sn();
-    par_free_runs::<T, _>(rhs, width, f, |start, run| {
+    // The viscous weights are zero where a treatment does not take the term (exact: `x + 0·L`
+    // is `x`), so one loop without branches serves every treatment and vectorises.
+    let with_laplacian = c.nu > 0.0 && (c.explicit_viscosity || c.cn_viscosity);
+    let w = Weights {
+        grad: 1.0 / (f.h_normal * c.rho),
+        lap: [1.0 / (f.h_normal * f.h_normal), 1.0 / (f.h_tang * f.h_tang)],
+        nu_explicit: if c.explicit_viscosity { c.nu } else { 0.0 },
+        nu_half_implicit: if c.cn_viscosity { 0.5 * c.nu } else { 0.0 },
+        ab: c.ab,
+        dt: c.dt,
+        rho: c.rho,
+    };
+    par_free_runs_with::<T, _>(rhs, history, width, f, |start, run, hist| {
         // The run's first face in the frame, and its index in the pressure's layout (a run
         // is contiguous in both).
         let (row, p0) = (start / width, start % width);
         let (jj, ii) = if T { (p0, row) } else { (row, p0) };
         let kp0 = mp.at(jj, ii);
-        for (n, out) in run.iter_mut().enumerate() {
-            let (k, kp) = (start + n, kp0 + n);
-            let mut r = -(inp.p[kp] - inp.p[kp - spn]) * grad;
-            if c.convection {
-                let prev = inp.conv_prev.map_or(0.0, |q| q[k]);
-                r -= c.ab[0] * inp.conv[k] + c.ab[1] * prev;
+        let mut conv = [0.0f64; PIECE];
+        let mut lap = [0.0f64; PIECE];
+        for first in (0..run.len()).step_by(PIECE) {
+            let n = PIECE.min(run.len() - first);
+            let (k, kp) = (start + first, kp0 + first);
+            if let Some(cv) = &inp.convection {
+                cv.run(k, &mut conv[..n]);
             }
-            if c.explicit_viscosity {
-                let prev = inp.lap_prev.map_or(0.0, |q| q[k]);
-                r += c.nu * (c.lap_ab[0] * inp.lap[k] + c.lap_ab[1] * prev);
-            } else if c.cn_viscosity {
-                r += 0.5 * c.nu * inp.lap[k];
+            if with_laplacian {
+                laplacian_run(inp.a, k, m.sn(), m.st(), w.lap, &mut lap[..n]);
             }
-            if let Some(q) = inp.force {
-                r += q[k] / c.rho;
+            let piece = Piece {
+                a: &inp.a[k..k + n],
+                p_hi: &inp.p[kp..kp + n],
+                p_lo: &inp.p[kp - mp.sn()..kp - mp.sn() + n],
+                conv: &conv[..n],
+                lap: &lap[..n],
+            };
+            let (out, hist) = (&mut run[first..first + n], &mut hist[first..first + n]);
+            match inp.force {
+                Some(q) => piece.assemble(&w, Some(&q[k..k + n]), hist, out),
+                None => piece.assemble(&w, None, hist, out),
             }
-            *out = inp.a[k] + c.dt * r;
         }
-        0.0
     });
+}
+
+/// Faces per piece of a run whose explicit terms are evaluated into stack buffers before
+/// they are consumed (a run is a memory row, up to a few thousand faces).
+const PIECE: usize = 128;
+
+/// The constants of [`assemble_rhs`]'s loop.
+struct Weights {
+    grad: f64,
+    lap: [f64; 2],
+    nu_explicit: f64,
+    nu_half_implicit: f64,
+    ab: [f64; 2],
+    dt: f64,
+    rho: f64,
+}
+
+/// One piece of a run: equal-length slices, so the loop has no bounds checks.
+struct Piece<'a> {
+    a: &'a [f64],
+    p_hi: &'a [f64],
+    p_lo: &'a [f64],
+    conv: &'a [f64],
+    lap: &'a [f64],
+}
+
+impl Piece<'_> {
+    #[inline(always)]
+    fn assemble(&self, w: &Weights, force: Option<&[f64]>, hist: &mut [f64], out: &mut [f64]) {
+        let n = out.len();
+        let (a, p_hi, p_lo) = (&self.a[..n], &self.p_hi[..n], &self.p_lo[..n]);
+        let (conv, lap, hist) = (&self.conv[..n], &self.lap[..n], &mut hist[..n]);
+        let [ab_now, ab_prev] = w.ab;
+        for q in 0..n {
+            let e = -conv[q] + w.nu_explicit * lap[q];
+            let mut r = -(p_hi[q] - p_lo[q]) * w.grad;
+            r += ab_now * e + ab_prev * hist[q];
+            r += w.nu_half_implicit * lap[q];
+            if let Some(fq) = force {
+                r += fq[q] / w.rho;
+            }
+            out[q] = a[q] + w.dt * r;
+            hist[q] = e;
+        }
+    }
 }
 
 /// `a += w·e` at the free faces (memory rows in parallel; `a`, `e` flat with rows of `width`).

@@ -19,8 +19,8 @@ pub struct FluidState {
     p_boundary: SideValues,
     strain_prev: SideValues,
     has_strain_prev: bool,
-    conv_prev: Option<StaggeredVelocity>,
-    lap_prev: Option<StaggeredVelocity>,
+    /// The explicit terms' Adams–Bashforth history, when there is one.
+    history: Option<StaggeredVelocity>,
     steps: usize,
 }
 
@@ -35,8 +35,7 @@ impl FluidSolver {
             p_boundary: self.p_boundary.clone(),
             strain_prev: self.strain_prev.clone(),
             has_strain_prev: self.has_strain_prev,
-            conv_prev: self.conv_prev.clone(),
-            lap_prev: self.lap_prev.clone(),
+            history: self.has_history.then(|| self.history.clone()),
             steps: self.steps,
         }
     }
@@ -59,8 +58,14 @@ impl FluidSolver {
         self.p_boundary = s.p_boundary;
         self.strain_prev = s.strain_prev;
         self.has_strain_prev = s.has_strain_prev;
-        self.conv_prev = s.conv_prev;
-        self.lap_prev = s.lap_prev;
+        self.has_history = s.history.is_some();
+        match s.history {
+            Some(h) => self.history = h,
+            None => {
+                self.history.u.fill(0.0);
+                self.history.v.fill(0.0);
+            }
+        }
         self.steps = s.steps;
         Ok(())
     }

@@ -4,22 +4,17 @@
 use super::component::{par_free_faces, par_free_runs, ComponentFrame, Map};
 use crate::multigrid::{AxisKind, Closure, ProblemSpec};
 
-/// `out = ∇²_h a` at the free faces of `a` (ghosts must be filled); zero elsewhere.
-/// `a` and `out` are flat with memory rows of `width`, oriented as [`Map`]`<T>`.
-pub fn laplacian<const T: bool>(a: &[f64], width: usize, f: &ComponentFrame, out: &mut [f64]) {
-    let cn = 1.0 / (f.h_normal * f.h_normal);
-    let ct = 1.0 / (f.h_tang * f.h_tang);
-    let m = Map::<T> { width };
-    let (sn, st) = (m.sn(), m.st());
-    par_free_runs::<T, _>(out, width, f, |start, run| {
-        let n = run.len();
-        let [x, lo_n, hi_n, lo_t, hi_t] = five_point(a, start, n, sn, st);
-        for q in 0..n {
-            let xq = x[q];
-            run[q] = (lo_n[q] - 2.0 * xq + hi_n[q]) * cn + (lo_t[q] - 2.0 * xq + hi_t[q]) * ct;
-        }
-        0.0
-    });
+/// `out[q] = ∇²_h a` at the faces `start + q` of one run (ghosts of `a` filled), with
+/// `c = [1/h_n², 1/h_t²]` and the flat strides `sn`, `st` of the component's frame: the
+/// predictor evaluates it where it consumes it.
+#[inline(always)]
+pub fn laplacian_run(a: &[f64], start: usize, sn: usize, st: usize, c: [f64; 2], out: &mut [f64]) {
+    let n = out.len();
+    let [x, lo_n, hi_n, lo_t, hi_t] = five_point(a, start, n, sn, st);
+    for q in 0..n {
+        let xq = x[q];
+        out[q] = (lo_n[q] - 2.0 * xq + hi_n[q]) * c[0] + (lo_t[q] - 2.0 * xq + hi_t[q]) * c[1];
+    }
 }
 
 /// The run `a[start..start + n]` and its four neighbour runs: `[centre, −normal, +normal,

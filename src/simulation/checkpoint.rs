@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"IBVCKPT\n";
 /// Bumped whenever the payload's layout changes; older files are then refused by name.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 const HEADER_BYTES: usize = 8 + 4 + 8 + 4;
 /// How many checkpoints a run keeps (the newest, and the one before in case it is cut).
 const KEEP: usize = 2;
