@@ -3,7 +3,8 @@
 
 use ibvessel::analysis::norms::observed_order;
 use ibvessel::fluid::{
-    max_divergence, ConvectionScheme, FluidParams, FluidSolver, SolverParams, ViscousTreatment,
+    max_divergence, ConvectionScheme, FluidParams, FluidSolver, PressureSolver, SolverParams,
+    ViscousTreatment,
 };
 use ibvessel::grid::{BoundaryConditions, FaceBc, Grid, SideBc, StaggeredVelocity};
 use ibvessel::validate::check::assert_all_pass;
@@ -133,4 +134,75 @@ fn projection_leaves_divergence_at_round_off() {
         let scale = solver.vel.max_abs() / grid.h();
         assert!(div <= 1e-10 * scale, "max div {div:e} vs |u|/h = {scale:e}");
     }
+}
+
+/// In the periodic box the FFT's increment has no mean, so the solver does not renormalise the
+/// pressure there: its mean must stay at round-off over many steps of a forced, rough flow
+/// (and the multigrid path, which does renormalise, must agree with it to the solve's
+/// tolerance).
+#[test]
+fn the_fft_path_keeps_the_pressure_mean_at_round_off() {
+    let n = 32;
+    let grid = Grid::new([0.0, 1.0], [0.0, 2.0], [n, 2 * n], [true, true]);
+    let bc = BoundaryConditions::periodic(n, 2 * n);
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: 0.01,
+        convection: Some(ConvectionScheme::Upwind),
+        viscous: ViscousTreatment::Explicit,
+    };
+    let solver_params = |pressure| SolverParams {
+        pressure,
+        tolerance: 1e-12,
+        max_cycles: 80,
+        ..SolverParams::default()
+    };
+    let mut vel = StaggeredVelocity::zeros(&grid);
+    for ((j, i), x) in vel.u.indexed_iter_mut() {
+        *x = ((i * 7 + j * 13) % 11) as f64 / 11.0 - 0.5;
+    }
+    let mut force = StaggeredVelocity::zeros(&grid);
+    for ((j, i), x) in force.v.indexed_iter_mut() {
+        *x = 3.0 + ((i * 5 + j * 3) % 7) as f64;
+    }
+    let run = |pressure| {
+        let mut s = FluidSolver::new(
+            grid.clone(),
+            bc.clone(),
+            params.clone(),
+            solver_params(pressure),
+        )
+        .unwrap();
+        s.set_velocity(&vel);
+        for _ in 0..400 {
+            s.step(1e-3, Some(&force), &bc).unwrap();
+        }
+        s
+    };
+    let (fft, mg) = (run(PressureSolver::Fft), run(PressureSolver::Multigrid));
+    let interior = |s: &FluidSolver| {
+        s.p.slice(ndarray::s![1..=2 * n, 1..=n])
+            .iter()
+            .copied()
+            .collect::<Vec<f64>>()
+    };
+    let p = interior(&fft);
+    let pmax = p.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mean = p.iter().sum::<f64>() / p.len() as f64;
+    assert!(
+        pmax > 1e-3,
+        "the flow must build a pressure: max |p| = {pmax:e}"
+    );
+    assert!(
+        mean.abs() <= 1e-12 * pmax,
+        "mean {mean:e} against max |p| {pmax:e}"
+    );
+    let worst = p
+        .iter()
+        .zip(interior(&mg))
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(
+        worst <= 1e-8 * pmax,
+        "FFT against multigrid: {worst:e} of {pmax:e}"
+    );
 }

@@ -274,9 +274,9 @@ impl FluidSolver {
         self.update_pressure(dt);
         self.shift_history();
         self.steps += 1;
-        let finite = self.vel.is_finite();
+        stats.max_velocity = self.vel.max_abs_checked();
         self.timer.lap(Phase::PressureUpdate);
-        if !finite {
+        if !stats.max_velocity.is_finite() {
             return Err(FluidError::NonFinite(self.steps));
         }
         Ok(stats)
@@ -338,9 +338,8 @@ impl FluidSolver {
             a: u,
             p,
             p_width: wp,
-            convection: scheme.map(|s| {
-                convection::Convection::new(u, wu, v, wv, &fu, s, flat(&self.corr.u))
-            }),
+            convection: scheme
+                .map(|s| convection::Convection::new(u, wu, v, wv, &fu, s, flat(&self.corr.u))),
             force: force_of(0),
         };
         let (hu, ru) = (flat_mut(&mut self.history.u), flat_mut(&mut self.rhs.u));
@@ -350,9 +349,8 @@ impl FluidSolver {
             a: v,
             p,
             p_width: wp,
-            convection: scheme.map(|s| {
-                convection::Convection::new(v, wv, u, wu, &fv, s, flat(&self.corr.v))
-            }),
+            convection: scheme
+                .map(|s| convection::Convection::new(v, wv, u, wu, &fv, s, flat(&self.corr.v))),
             force: force_of(1),
         };
         let (hv, rv) = (flat_mut(&mut self.history.v), flat_mut(&mut self.rhs.v));
@@ -545,7 +543,12 @@ impl FluidSolver {
             .treats_viscosity(ViscousTreatment::CrankNicolson);
         let cvisc = if cn_visc { 0.5 * self.nu() * dt } else { 0.0 };
         projection::update_pressure(grid, &self.phi, cvisc, &mut self.p);
-        if self.bc.pressure_singular() {
+        // A singular problem fixes the pressure only up to a constant: keep its mean at zero.
+        // The FFT's increment has no mean (its k = 0 mode is dropped) and neither has ∇²φ on
+        // the periodic grid, so there p keeps the zero mean it starts with (round-off drift,
+        // `tests/fluid.rs`) and the two passes are not needed; multigrid's φ has whatever
+        // mean its iteration leaves.
+        if self.bc.pressure_singular() && self.fft.is_none() {
             let n = (grid.nx * grid.ny) as f64;
             let mean = self.p.slice(s![1..=grid.ny, 1..=grid.nx]).sum() / n;
             self.p

@@ -83,6 +83,9 @@ pub struct StepStats {
     /// Mean of the Poisson right-hand side removed in a singular problem: a large value means
     /// the boundary velocities are not mass-consistent.
     pub rhs_mean_removed: f64,
+    /// max |u|, |v| of the velocity at n + 1 over every stored value, ghosts included (cm/s;
+    /// the step's finite check takes it in the same pass).
+    pub max_velocity: f64,
 }
 
 #[derive(Debug, thiserror::Error)]

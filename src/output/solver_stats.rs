@@ -189,6 +189,7 @@ mod tests {
             helmholtz_residual: [1e-12, 2e-12],
             helmholtz_converged: true,
             rhs_mean_removed: 0.0,
+            max_velocity: 1.0,
         }
     }
 

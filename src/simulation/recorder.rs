@@ -264,6 +264,7 @@ impl Recorder {
         with_ib_force: bool,
     ) -> std::io::Result<()> {
         sim.fluid.fill_velocity_ghosts();
+        sim.refresh_eulerian_forcing();
         let ib_force = sim.ib.as_ref().filter(|_| with_ib_force);
         let forces: Vec<&StaggeredVelocity> = ib_force
             .map(|ib| ib.eulerian_force())

@@ -124,9 +124,26 @@ impl<'m> Simulation<'m> {
     }
 
     /// The Eulerian forcing of the last step (body force and the driving regions' equivalent
-    /// force), when the scene has one.
+    /// force), when the scene has one; call [`Self::refresh_eulerian_forcing`] first.
     pub fn eulerian_forcing(&self) -> Option<&StaggeredVelocity> {
         self.force.as_ref()
+    }
+
+    /// Brings the forcing field up to date for output. Without a body force the field is
+    /// only an output (the driving regions act inside the predictor), so it is assembled
+    /// here, on the steps that write it, from the last step's regions, instead of on every
+    /// step; with one, every step keeps it current.
+    pub fn refresh_eulerian_forcing(&mut self) {
+        if self.body_force {
+            return;
+        }
+        if let Some(f) = self.force.as_mut() {
+            f.u.fill(0.0);
+            f.v.fill(0.0);
+            self.fluid
+                .relaxation
+                .add_equivalent_force(&self.model.grid, f);
+        }
     }
 
     /// What the next step reads, as plain data (checkpoints).
@@ -227,7 +244,7 @@ impl<'m> Simulation<'m> {
     /// The Eulerian forcing of the step: the body force at tⁿ⁺½ and the faces the scenario
     /// drives (relaxed by the fluid's predictor, `src/fluid/relaxation.rs`).
     fn forcing(&mut self, t: f64, dt: f64) {
-        if let Some(f) = self.force.as_mut() {
+        if let Some(f) = self.force.as_mut().filter(|_| self.body_force) {
             let (fx, fy) = body_force(self.model, t + 0.5 * dt).unwrap_or((0.0, 0.0));
             f.u.fill(fx);
             f.v.fill(fy);
@@ -237,9 +254,10 @@ impl<'m> Simulation<'m> {
     }
 
     /// After the step: the driving regions' equivalent force joins the body force in the
-    /// `forcing` output field.
+    /// `forcing` output field (without a body force, [`Self::refresh_eulerian_forcing`]
+    /// assembles the field when it is written).
     fn record_driving_force(&mut self) {
-        if let Some(f) = self.force.as_mut() {
+        if let Some(f) = self.force.as_mut().filter(|_| self.body_force) {
             let grid = &self.model.grid;
             self.fluid.relaxation.add_equivalent_force(grid, f);
         }
@@ -278,7 +296,8 @@ impl<'m> Simulation<'m> {
 
     /// The guards run after every step, cheapest first; each names what it found.
     fn check_bounded(&mut self) -> Result<(), RunError> {
-        let umax = self.fluid.vel.max_abs();
+        // The fluid step's finite check measured it, on the velocity the step left.
+        let umax = self.last_stats.max_velocity;
         let failed = self
             .velocity_guard(umax)
             .or_else(|| self.cfl_guard(umax))
