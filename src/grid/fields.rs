@@ -25,7 +25,11 @@ fn max_abs_checked(a: &FaceField) -> f64 {
         let (mut m, mut poison) = (0.0f64, 0.0f64);
         for x in values {
             m = m.max(x.abs());
-            poison += x - x;
+            // Deliberately x − x: the test for ±∞ and NaN that stays in the vector loop.
+            #[allow(clippy::eq_op)]
+            {
+                poison += x - x;
+            }
         }
         if poison == 0.0 {
             m
