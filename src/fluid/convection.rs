@@ -80,6 +80,21 @@ pub fn cross_fluxes<const T: bool>(
     let width = wa;
     par_free_runs::<T, _>(cross, width, f, |start, run| {
         let (r, p0) = (start / width, start % width);
+        let interior = if !T {
+            fl.above_is_interior(r)
+        } else {
+            fl.right_is_interior(r)
+        };
+        if interior {
+            // Every interface of the run has both far values (a row property here).
+            let (q, t) = if !T {
+                fl.above_stencils(start, fl.mb.at(r + 1, p0), run.len())
+            } else {
+                fl.right_stencils(start, run.len())
+            };
+            interior_fluxes(t, q, run);
+            return 0.0;
+        }
         for (q, o) in run.iter_mut().enumerate() {
             *o = if !T {
                 fl.upwind_above(r, p0 + q, start + q)
@@ -89,6 +104,32 @@ pub fn cross_fluxes<const T: bool>(
         }
         0.0
     });
+}
+
+/// Faces per piece of a run in [`Convection::run`]'s upwind form, whose interfaces are
+/// computed into stack buffers first.
+const PIECE: usize = 128;
+
+/// `out[q] = vel·limited(qm, q0, q1, q2, vel)` with `vel = ½(t_lo + t_hi)`, for interfaces
+/// whose far values all exist (`q = [qm, q0, q1, q2]`, `t = [t_lo, t_hi]`, slices at least as
+/// long as `out`): [`limited`] written with selects instead of branches, so that the loop
+/// vectorises; the same values bit for bit, NaN included.
+#[inline(always)]
+fn interior_fluxes(t: [&[f64]; 2], q: [&[f64]; 4], out: &mut [f64]) {
+    let n = out.len();
+    let (t_lo, t_hi) = (&t[0][..n], &t[1][..n]);
+    let (qm, q0, q1, q2) = (&q[0][..n], &q[1][..n], &q[2][..n], &q[3][..n]);
+    for i in 0..n {
+        let vel = 0.5 * (t_lo[i] + t_hi[i]);
+        let forward = vel >= 0.0;
+        let up = if forward { q0[i] } else { q1[i] };
+        let down = if forward { q1[i] } else { q0[i] };
+        let far = if forward { qm[i] } else { q2[i] };
+        let (back, jump) = (up - far, down - up);
+        let product = back * jump;
+        let sloped = up + product / (back + jump);
+        out[i] = vel * if product <= 0.0 { up } else { sloped };
+    }
 }
 
 /// What the convective fluxes of one component read, in its frame.
@@ -162,55 +203,126 @@ impl<'a, const T: bool> Fluxes<'a, T> {
         };
         v * value
     }
+
+    /// Whether the interface right of normal column `m` has both far values.
+    #[inline(always)]
+    fn right_is_interior(&self, m: usize) -> bool {
+        m >= 1 && m < self.f.n_normal + 1
+    }
+
+    /// Whether the interface above tangential row `m` has both far values and no side value.
+    #[inline(always)]
+    fn above_is_interior(&self, m: usize) -> bool {
+        m >= 1 && m < self.f.n_tang
+    }
+
+    /// The slices [`interior_fluxes`] reads for `n` interfaces right of the faces
+    /// `k, k + 1, …` (consecutive flat indices, interior interfaces only).
+    #[inline(always)]
+    fn right_stencils(&self, k: usize, n: usize) -> ([&[f64]; 4], [&[f64]; 2]) {
+        let (a, sn) = (self.a, self.ma.sn());
+        let at = |from: usize| &a[from..from + n];
+        let q = [at(k - sn), at(k), at(k + sn), at(k + 2 * sn)];
+        (q, [q[1], q[2]])
+    }
+
+    /// The same for the interfaces above the faces `k, k + 1, …`, whose transporting
+    /// velocities are `b` at `kb, kb + 1, …` and one normal step below ([`Self::v_above`]).
+    #[inline(always)]
+    fn above_stencils(&self, k: usize, kb: usize, n: usize) -> ([&[f64]; 4], [&[f64]; 2]) {
+        let (a, st) = (self.a, self.ma.st());
+        let at = |from: usize| &a[from..from + n];
+        let q = [at(k - st), at(k), at(k + st), at(k + 2 * st)];
+        let sb = self.mb.sn();
+        (q, [&self.b[kb - sb..kb - sb + n], &self.b[kb..kb + n]])
+    }
 }
 
 impl<const T: bool> Fluxes<'_, T> {
-    /// The upwind form over a run of free faces: the interfaces along the memory row are
-    /// carried from face to face, those between memory rows read from `cross`
-    /// ([`cross_fluxes`]). An edge column (the first or last face of a non-periodic normal
-    /// axis) may be free in one tangential row and prescribed in the next (outlet segments):
-    /// its interfaces with the previous memory row are computed here, not looked up.
+    /// The upwind form over a run of free faces, in pieces of [`PIECE`] faces: the
+    /// interfaces along the memory row are computed into a stack buffer first (vectorised
+    /// where both far values exist) and shared by the faces on either side, those between
+    /// memory rows read from `cross` ([`cross_fluxes`]). An edge column (the first or last
+    /// face of a non-periodic normal axis) may be free in one tangential row and prescribed
+    /// in the next (outlet segments): its interfaces with the previous memory row are
+    /// computed here, not looked up.
     #[inline(always)]
     fn upwind_run(&self, cross: &[f64], start: usize, out: &mut [f64]) {
+        for first in (0..out.len()).step_by(PIECE) {
+            let n = PIECE.min(out.len() - first);
+            self.upwind_piece(cross, start + first, &mut out[first..first + n]);
+        }
+    }
+
+    #[inline(always)]
+    fn upwind_piece(&self, cross: &[f64], start: usize, out: &mut [f64]) {
         let f = self.f;
+        let n = out.len();
         let (sn, st) = (self.ma.sn(), self.ma.st());
         let width = self.ma.width;
         let (ihn, iht) = (1.0 / f.h_normal, 1.0 / f.h_tang);
         let edge = |ii: usize| !f.periodic_normal && (ii == 1 || ii == f.n_normal + 1);
         let (r, p0) = (start / width, start % width);
-        if !T {
-            // Memory row = frame row jj; the run goes along the normal axis.
-            let jj = r;
-            let mut left = self.upwind_right(p0 - 1, start - sn);
-            for (q, o) in out.iter_mut().enumerate() {
-                let (ii, k) = (p0 + q, start + q);
-                let right = self.upwind_right(ii, k);
-                let top = cross[k];
-                let bottom = if jj == 1 || edge(ii) {
-                    self.upwind_above(jj - 1, ii, k - st)
-                } else {
-                    cross[k - st]
-                };
-                *o = (right - left) * ihn + (top - bottom) * iht;
-                left = right;
+        // `along[q]`: the interface before face q of the piece (q = 0..=n), at position
+        // m = p0 − 1 + q along the memory row; `across[q]`: the one before it across rows.
+        let mut along = [0.0f64; PIECE + 1];
+        let mut across = [0.0f64; PIECE];
+        let along = &mut along[..n + 1];
+        let across = &mut across[..n];
+        let interior = |m: usize| {
+            if !T {
+                self.right_is_interior(m)
+            } else {
+                self.above_is_interior(m)
             }
-        } else {
-            // Memory row = frame column ii; the run goes along the tangential axis.
-            let ii = r;
-            let left_computed = ii == 1 || edge(ii - 1);
-            let mut bottom = self.upwind_above(p0 - 1, ii, start - st);
-            for (q, o) in out.iter_mut().enumerate() {
-                let (jj, k) = (p0 + q, start + q);
-                let top = self.upwind_above(jj, ii, k);
-                let right = cross[k];
-                let left = if left_computed {
-                    self.upwind_right(ii - 1, k - sn)
-                } else {
-                    cross[k - sn]
-                };
-                *o = (right - left) * ihn + (top - bottom) * iht;
-                bottom = top;
+        };
+        // The interior interfaces form one range of m; the rest (at most the two ends) are
+        // computed one by one.
+        let lo = (0..=n).find(|&q| interior(p0 - 1 + q)).unwrap_or(n + 1);
+        let hi = (lo..=n)
+            .rev()
+            .find(|&q| interior(p0 - 1 + q))
+            .map_or(lo, |q| q + 1);
+        if lo < hi {
+            let k = start - 1 + lo;
+            let (q, t) = if !T {
+                self.right_stencils(k, hi - lo)
+            } else {
+                self.above_stencils(k, self.mb.at(p0 + lo, r), hi - lo)
+            };
+            interior_fluxes(t, q, &mut along[lo..hi]);
+        }
+        for q in (0..lo).chain(hi..=n) {
+            let (m, k) = (p0 - 1 + q, start - 1 + q);
+            along[q] = if !T {
+                self.upwind_right(m, k)
+            } else {
+                self.upwind_above(m, r, k)
+            };
+        }
+        // Across: the stored flux of the face one memory row back, unless that row is the
+        // first (its interface is a side's) or the face an edge column (computed).
+        let back = if T { sn } else { st };
+        across.copy_from_slice(&cross[start - back..start - back + n]);
+        for (q, x) in across.iter_mut().enumerate() {
+            let k = start + q;
+            if !T {
+                let (jj, ii) = (r, p0 + q);
+                if jj == 1 || edge(ii) {
+                    *x = self.upwind_above(jj - 1, ii, k - st);
+                }
+            } else if r == 1 || edge(r - 1) {
+                *x = self.upwind_right(r - 1, k - sn);
             }
+        }
+        let here = &cross[start..start + n];
+        for q in 0..n {
+            let (d_along, d_across) = (along[q + 1] - along[q], here[q] - across[q]);
+            out[q] = if !T {
+                d_along * ihn + d_across * iht
+            } else {
+                d_across * ihn + d_along * iht
+            };
         }
     }
 
