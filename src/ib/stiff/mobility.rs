@@ -14,9 +14,11 @@
 //!   and filtering it only changes how the wall moves: on the paper's grid at Δt = 5e-5 the
 //!   first cycle's diameter change is 1.7 % from the explicit run at the paper's Δt instead
 //!   of 12.6 %. The model refuses it for a curve whose [`saw_tooth_visibility`] is not below
-//!   [`SAW_TOOTH_VISIBILITY_LIMIT`]. Stable over one cycle there, not over three: the
-//!   penalty-stretch guard stopped the run at t = 2.14 s, its diastolic speeds growing from
-//!   the first diastole on (docs/validation.md).
+//!   [`SAW_TOOTH_VISIBILITY_LIMIT`]. Only marginally stable there: the visibility is that of
+//!   the starting positions and rises to ≈ 1e-2 once the walls move; the penalty-stretch
+//!   guard has stopped the paper's case anywhere from t = 0.60 s to 2.14 s depending on
+//!   round-off (docs/validation.md, "Three cycles with `aligned`"). A measurement option,
+//!   not one for production runs.
 
 use super::{ASSUMED_MASS_FRACTION, MOBILITY_SMOOTHING};
 use crate::grid::Grid;
