@@ -197,6 +197,11 @@ impl FluidSolver {
         self.vel.u.assign(&vel.u);
         self.vel.v.assign(&vel.v);
         self.fill_velocity_ghosts();
+        self.clear_history();
+    }
+
+    /// Forgets the explicit terms' history: the next step is forward Euler in them.
+    fn clear_history(&mut self) {
         self.history.u.fill(0.0);
         self.history.v.fill(0.0);
         self.has_history = false;

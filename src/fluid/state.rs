@@ -58,13 +58,12 @@ impl FluidSolver {
         self.p_boundary = s.p_boundary;
         self.strain_prev = s.strain_prev;
         self.has_strain_prev = s.has_strain_prev;
-        self.has_history = s.history.is_some();
         match s.history {
-            Some(h) => self.history = h,
-            None => {
-                self.history.u.fill(0.0);
-                self.history.v.fill(0.0);
+            Some(h) => {
+                self.history = h;
+                self.has_history = true;
             }
+            None => self.clear_history(),
         }
         self.steps = s.steps;
         Ok(())

@@ -54,16 +54,6 @@ fn max_abs_checked(a: &FaceField) -> f64 {
     }
 }
 
-fn all_finite(a: &FaceField) -> bool {
-    match a.as_slice_memory_order() {
-        Some(s) => s
-            .par_iter()
-            .with_min_len(crate::grid::PAR_MIN_CELLS)
-            .all(|x| x.is_finite()),
-        None => a.iter().all(|x| x.is_finite()),
-    }
-}
-
 /// One face-centred velocity component with its ghost layer.
 pub type FaceField = Array2<f64>;
 
@@ -97,10 +87,6 @@ impl StaggeredVelocity {
             u.max(v)
         }
     }
-
-    pub fn is_finite(&self) -> bool {
-        all_finite(&self.u) && all_finite(&self.v)
-    }
 }
 
 #[cfg(test)]
@@ -121,7 +107,6 @@ mod tests {
             let mut w = vel.clone();
             w.u[[100, 7]] = bad;
             assert!(w.max_abs_checked().is_nan(), "{bad}");
-            assert!(!w.is_finite());
         }
     }
 }
