@@ -3,8 +3,8 @@
 
 use ibvessel::analysis::norms::observed_order;
 use ibvessel::fluid::{
-    max_divergence, ConvectionScheme, FluidParams, FluidSolver, PressureSolver, SolverParams,
-    ViscousTreatment,
+    max_divergence, ConvectionScheme, FluidError, FluidParams, FluidSolver, PressureSolver,
+    SolverParams, ViscousTreatment,
 };
 use ibvessel::grid::{BoundaryConditions, FaceBc, Grid, SideBc, StaggeredVelocity};
 use ibvessel::validate::check::assert_all_pass;
@@ -129,10 +129,77 @@ fn projection_leaves_divergence_at_round_off() {
     }
     solver.set_velocity(&vel);
     for _ in 0..3 {
-        solver.step(1e-3, None, &bc).unwrap();
+        let stats = solver.step(1e-3, None, &bc).unwrap();
         let div = max_divergence(&grid, &solver.vel.u, &solver.vel.v);
         let scale = solver.vel.max_abs() / grid.h();
         assert!(div <= 1e-10 * scale, "max div {div:e} vs |u|/h = {scale:e}");
+        // The step takes max |u| on the gradient correction's pass and the ghost band: it
+        // must be the maximum over every stored value (the inlet's ghosts, 2g − interior,
+        // included).
+        assert_eq!(stats.max_velocity, solver.vel.max_abs());
+    }
+}
+
+/// The step's max |u| (the guards' input, taken on the projection's pass and the ghost band)
+/// is the exact maximum over every stored value on a periodic box and a walled one, and a
+/// non-finite value anywhere is reported as a non-finite step, not as a number.
+#[test]
+fn the_steps_max_velocity_is_exact_and_catches_non_finite_values() {
+    let n = 24;
+    let boxes = [
+        (
+            Grid::new([0.0, 1.0], [0.0, 2.0], [n, 2 * n], [true, true]),
+            BoundaryConditions::periodic(n, 2 * n),
+        ),
+        {
+            let mut bc = BoundaryConditions::all_walls(n, 2 * n);
+            for i in 6..18 {
+                bc.north.normal_velocity[i] = -2.5;
+            }
+            bc.south = SideBc::uniform(FaceBc::Pressure { traction: false }, n);
+            (
+                Grid::new([0.0, 1.0], [0.0, 2.0], [n, 2 * n], [false, false]),
+                bc,
+            )
+        },
+    ];
+    for (grid, bc) in boxes {
+        let params = FluidParams {
+            density: 1.0,
+            viscosity: 0.01,
+            convection: Some(ConvectionScheme::Upwind),
+            viscous: ViscousTreatment::Explicit,
+        };
+        let mut solver =
+            FluidSolver::new(grid.clone(), bc.clone(), params, SolverParams::default()).unwrap();
+        let mut vel = StaggeredVelocity::zeros(&grid);
+        for ((j, i), x) in vel.v.indexed_iter_mut() {
+            *x = ((i * 5 + j * 3) % 7) as f64 / 7.0 - 0.5;
+        }
+        solver.set_velocity(&vel);
+        for _ in 0..5 {
+            let stats = solver.step(1e-3, None, &bc).unwrap();
+            assert_eq!(stats.max_velocity, solver.vel.max_abs());
+        }
+        for bad in [f64::NAN, f64::INFINITY] {
+            let mut broken = FluidSolver::new(
+                grid.clone(),
+                bc.clone(),
+                solver.params.clone(),
+                SolverParams::default(),
+            )
+            .unwrap();
+            broken.set_velocity(&solver.vel);
+            let mut force = StaggeredVelocity::zeros(&grid);
+            force.u[[n / 2, n / 3]] = bad;
+            assert!(
+                matches!(
+                    broken.step(1e-3, Some(&force), &bc),
+                    Err(FluidError::NonFinite(_))
+                ),
+                "a {bad} force must stop the step"
+            );
+        }
     }
 }
 

@@ -6,7 +6,7 @@
 //! the first (column) axis, and applied to `v` through transposed views.
 
 use crate::grid::{BoundaryConditions, FaceBc, Grid, SideBc};
-use ndarray::ArrayViewMut2;
+use ndarray::{ArrayView2, ArrayViewMut2};
 
 /// The geometry and boundary data one component needs, in the component's frame:
 /// "normal" is the axis its faces are normal to (columns), "tangential" the other (rows).
@@ -132,6 +132,37 @@ pub fn fill_ghosts(a: &mut ArrayViewMut2<f64>, f: &ComponentFrame) {
         }
     }
     fill_tangential(a, f, 0..nn + 3);
+}
+
+/// |x|, or +∞ when x is not finite: a magnitude whose maximum (which ignores NaN) still
+/// reports a non-finite value.
+#[inline]
+pub fn finite_magnitude(x: f64) -> f64 {
+    if x.is_finite() {
+        x.abs()
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The largest [`finite_magnitude`] over the stored values that are not free faces (ghosts
+/// and prescribed faces, all within two columns of the normal ends and the two ghost rows):
+/// with the free faces' maximum from the pass that wrote them, the maximum over the whole
+/// array. It scans that perimeter band, O(n).
+pub fn max_magnitude_outside_free(a: &ArrayView2<f64>, f: &ComponentFrame) -> f64 {
+    let (rows, cols) = (f.n_tang + 2, f.n_normal + 3);
+    debug_assert_eq!(a.dim(), (rows, cols));
+    let magnitude = |jj: usize, ii: usize| finite_magnitude(a[[jj, ii]]);
+    let mut m = 0.0f64;
+    for ii in 0..cols {
+        m = m.max(magnitude(0, ii)).max(magnitude(rows - 1, ii));
+    }
+    for jj in 1..rows - 1 {
+        for ii in [0, 1, cols - 2, cols - 1] {
+            m = m.max(magnitude(jj, ii));
+        }
+    }
+    m
 }
 
 /// Ghost rows along the tangential axis for the stored columns in `cols`.

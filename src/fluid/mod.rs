@@ -32,7 +32,7 @@ use crate::grid::{BoundaryConditions, Grid, Side, StaggeredVelocity};
 use crate::multigrid::{MgParams, Multigrid, SolveStats};
 use crate::phase_times::{Phase, PhaseTimer};
 use crate::poisson_fft::FftPoisson;
-use component::fill_ghosts;
+use component::{fill_ghosts, max_magnitude_outside_free};
 use helmholtz::*;
 use ndarray::{s, Array2, ArrayView2, ArrayViewMut2};
 
@@ -275,11 +275,10 @@ impl FluidSolver {
         self.timer.lap(Phase::FluidBoundaryData);
         let umax_n = self.viscous_solve(dt, &mut stats);
         self.timer.lap(Phase::ViscousSolve);
-        self.project(dt, umax_n, &mut stats);
+        stats.max_velocity = self.project(dt, umax_n, &mut stats);
         self.update_pressure(dt);
         self.shift_history();
         self.steps += 1;
-        stats.max_velocity = self.vel.max_abs_checked();
         self.timer.lap(Phase::PressureUpdate);
         if !stats.max_velocity.is_finite() {
             return Err(FluidError::NonFinite(self.steps));
@@ -458,8 +457,9 @@ impl FluidSolver {
     }
 
     /// Projection: −∇²φ = −(ρ/Δt)∇·u*, with φ = p_b^{n+½} − p_b^{n−½} at outlets, and the
-    /// correction of the free faces u = u* − (Δt/ρ)∇φ.
-    fn project(&mut self, dt: f64, umax_n: f64, stats: &mut StepStats) {
+    /// correction of the free faces u = u* − (Δt/ρ)∇φ. Returns max |u^{n+1}| over every stored
+    /// value, +∞ if any is not finite (taken on the correction's pass).
+    fn project(&mut self, dt: f64, umax_n: f64, stats: &mut StepStats) -> f64 {
         let rho = self.params.density;
         let grid = &self.grid;
         for k in 0..4 {
@@ -510,11 +510,12 @@ impl FluidSolver {
             &mut self.phi.view_mut(),
         );
         let (wu, wv, wp) = (grid.nx + 3, grid.nx + 2, grid.nx + 2);
+        let mut max_velocity = 0.0f64;
         for comp in 0..2 {
             let frame = self.frame(comp, &self.bc);
             let c = dt / (rho * frame.h_normal);
             let phi = flat(&self.phi);
-            if comp == 0 {
+            let free_max = if comp == 0 {
                 predictor::subtract_gradient::<false>(
                     flat_mut(&mut self.star.u),
                     wu,
@@ -522,7 +523,7 @@ impl FluidSolver {
                     wp,
                     c,
                     &frame,
-                );
+                )
             } else {
                 predictor::subtract_gradient::<true>(
                     flat_mut(&mut self.star.v),
@@ -531,12 +532,16 @@ impl FluidSolver {
                     wp,
                     c,
                     &frame,
-                );
-            }
-            fill_ghosts(&mut component_view_mut(&mut self.star, comp), &frame);
+                )
+            };
+            let mut view = component_view_mut(&mut self.star, comp);
+            fill_ghosts(&mut view, &frame);
+            let rest_max = max_magnitude_outside_free(&view.view(), &frame);
+            max_velocity = max_velocity.max(free_max).max(rest_max);
         }
         std::mem::swap(&mut self.vel, &mut self.star);
         self.timer.lap(Phase::Projection);
+        max_velocity
     }
 
     /// p^{n+½} = p^{n−½} + φ − (νΔt/2)∇²φ (the last term with Crank–Nicolson only), and the

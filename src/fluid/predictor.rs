@@ -3,7 +3,7 @@
 //! evaluated where they are used and never stored, and their Adams–Bashforth history is one
 //! array per component, read and rewritten in place.
 
-use super::component::{par_free_faces, par_free_runs_with, ComponentFrame, Map};
+use super::component::{finite_magnitude, par_free_faces, par_free_runs_with, ComponentFrame, Map};
 use super::convection::Convection;
 use super::viscous::laplacian_run;
 
@@ -149,7 +149,9 @@ pub fn add_free_scaled<const T: bool>(
 }
 
 /// `a −= c (φ[ii] − φ[ii − 1])` at the free faces: the projection's gradient correction
-/// (`phi` cell-centred with ghosts, rows of `p_width`).
+/// (`phi` cell-centred with ghosts, rows of `p_width`). Returns the largest |a| over the free
+/// faces after the correction, +∞ if any is not finite: the step's finite check and the
+/// guards' max |u| ride on this pass instead of reading the velocity again.
 pub fn subtract_gradient<const T: bool>(
     a: &mut [f64],
     width: usize,
@@ -157,11 +159,12 @@ pub fn subtract_gradient<const T: bool>(
     p_width: usize,
     c: f64,
     f: &ComponentFrame,
-) {
+) -> f64 {
     let mp = Map::<T> { width: p_width };
     let spn = mp.sn();
     par_free_faces::<T, false, _>(a, width, f, |jj, ii, x| {
         let k = mp.at(jj, ii);
-        (x - c * (phi[k] - phi[k - spn]), 0.0)
-    });
+        let v = x - c * (phi[k] - phi[k - spn]);
+        (v, finite_magnitude(v))
+    })
 }
