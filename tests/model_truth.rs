@@ -136,10 +136,24 @@ fn the_stiff_mobility_check_prints_is_the_one_the_run_takes() {
     let (smoothed, aligned) = (model("smoothed"), model("aligned"));
     let text = describe_model(&aligned);
     assert!(
-        text.contains("stiff filter mobility aligned (a = 0.25, θ = 1); saw-tooth visibility"),
+        text.contains("stiff filter mobility aligned (a = 0.25 on "),
+        "{text}"
+    );
+    assert!(
+        text.contains(" where a point shows its saw-tooth, θ = 1); saw-tooth visibility"),
         "{text}"
     );
     assert!(text.contains(": aligned with the grid;"), "{text}");
+    // The weights the run takes are the model's: per point under `aligned`, 1/4 along the
+    // straight walls and the smoothed weight where a point sees its saw-tooth (the tapers and
+    // the reservoirs' bends); none (uniform) under `smoothed`.
+    let weights = &aligned.stiff_point_smoothing;
+    assert_eq!(weights.len(), aligned.structures.curves.len());
+    for (w, c) in weights.iter().zip(&aligned.structures.curves) {
+        assert_eq!(w.len(), c.len(), "{}", c.name);
+        assert!(w.contains(&0.25) && w.contains(&0.1875), "{}", c.name);
+    }
+    assert!(smoothed.stiff_point_smoothing.iter().all(Vec::is_empty));
     let text = describe_model(&smoothed);
     assert!(
         text.contains("stiff filter mobility smoothed (a = 0.1875, θ = 0.5)"),

@@ -224,8 +224,10 @@ fn the_periodic_box_takes_the_fft_solve_and_multigrid_agrees_with_it() {
 /// explicit force (docs/ib.md §12, "Which mobility"): the fluid cannot see it there, and
 /// filtering it changes how the wall moves. The normal artery at 128×512, `stiff` at
 /// Δt = 5e-5 (1.3× the explicit bending limit) against the explicit scheme at 2e-5, first
-/// 0.05 s: measured 1.2e-3 cm apart in the diameter with `aligned`, 1.0e-2 cm with the default
-/// `smoothed`. Three runs, ≈ 20 s.
+/// 0.05 s: measured 3.7e-3 cm apart in the diameter with `aligned`, 1.0e-2 cm with the default
+/// `smoothed` (1.2e-3 when `aligned` took a = 1/4 at every point, the reservoirs' bends and the
+/// tapers too, which is unstable beyond a cycle on the paper's grid: docs/ib.md §12,
+/// "Per point"). Three runs, ≈ 20 s.
 #[test]
 fn the_aligned_mobility_follows_the_explicit_scheme_where_the_smoothed_one_does_not() {
     let run = |scheme: &str, dt: &str, every: &str, mobility: &str| {
@@ -264,9 +266,9 @@ fn the_aligned_mobility_follows_the_explicit_scheme_where_the_smoothed_one_does_
         "largest diameter difference against midpoint at 2e-5 (cm): stiff 5e-5 aligned \
          {aligned:.3e}, smoothed {smoothed:.3e}"
     );
-    assert!(aligned < 3e-3, "{aligned:e} cm");
+    assert!(aligned < 4.5e-3, "{aligned:e} cm");
     assert!(
-        smoothed > 3.0 * aligned,
+        smoothed > 2.5 * aligned,
         "{smoothed:e} against {aligned:e} cm"
     );
 }

@@ -168,6 +168,7 @@ impl IbSystem {
                 &structures,
                 kernel,
                 fluid,
+                &[],
             ),
             structures,
             kernel,
@@ -184,10 +185,24 @@ impl IbSystem {
     }
 
     /// The stiff filter with `mobility` along the walls (`[ib] stiff_mobility`; [`Self::new`]
-    /// takes the default). Nothing changes under the other schemes.
-    pub fn with_stiff_mobility(mut self, mobility: StiffMobility, fluid: &FluidSolver) -> Self {
+    /// takes the default) and, per curve, the weights of its smoothing point by point
+    /// (`point_smoothing`, the model's resolved ones; empty: the mobility's uniform weight).
+    /// Nothing changes under the other schemes.
+    pub fn with_stiff_mobility(
+        mut self,
+        mobility: StiffMobility,
+        point_smoothing: &[Vec<f64>],
+        fluid: &FluidSolver,
+    ) -> Self {
         let (scheme, kernel) = (self.scheme, self.kernel);
-        self.stiff = super::stiff::walls_for(scheme, mobility, &self.structures, kernel, fluid);
+        self.stiff = super::stiff::walls_for(
+            scheme,
+            mobility,
+            &self.structures,
+            kernel,
+            fluid,
+            point_smoothing,
+        );
         self
     }
 
@@ -345,6 +360,9 @@ impl IbSystem {
         for (i, s) in self.structures.iter_mut().enumerate() {
             // The fastest point by |U|² and one `hypot` for it: a `hypot` per point was 1 % of
             // a 32×128 step.
+            if let Some(w) = self.stiff.get_mut(i) {
+                w.damp_saw_tooth(&mut s.u_mid_new);
+            }
             let mut fastest = [0.0, 0.0];
             let mut fastest_sq = 0.0;
             for k in 0..s.curve.len() {

@@ -101,6 +101,11 @@ pub struct StiffWall {
     /// `1 − 4a sin²(θ/2)`: 1 for long modes, `1 − 4a` on the saw-tooth); 0 = the local
     /// mobility. See [`Self::matrix`] and docs/ib.md §12.
     pub mobility_smoothing: f64,
+    /// Per point, the weight `a` instead of [`Self::mobility_smoothing`] (empty: uniform).
+    pub point_smoothing: Vec<f64>,
+    /// Fraction ε of the saw-tooth taken out of the wall points' velocity each step
+    /// ([`Self::damp_saw_tooth`]); 0 leaves the velocity as interpolated.
+    pub saw_tooth_damping: f64,
     c_s: Vec<f64>,
     /// Damping `c_r` per point (dyn·s/cm³) that stays explicit on the massless wall point.
     c_r: Vec<f64>,
@@ -112,6 +117,8 @@ pub struct StiffWall {
     factored: Option<Factored>,
     /// Right-hand side / solution, x components then y components.
     buf: Vec<f64>,
+    /// The velocity before [`Self::damp_saw_tooth`] (allocated once).
+    undamped: Vec<[f64; 2]>,
 }
 
 impl StiffWall {
@@ -133,12 +140,43 @@ impl StiffWall {
             implicit_holders: true,
             implicit_damping: false,
             mobility_smoothing: MOBILITY_SMOOTHING,
+            point_smoothing: Vec::new(),
+            saw_tooth_damping: 0.0,
             c_s: curve.per_point(|c| c.target),
             c_r: explicit_damping(curve, penalty),
             mass_damping: carried_damping(curve, penalty),
             holder: holder_points(curve),
             factored: None,
             buf: vec![0.0; 2 * curve.len()],
+            undamped: vec![[0.0; 2]; curve.len()],
+        }
+    }
+
+    /// `U ← U + (ε/64) δ⁶U` on the wall points' velocity before they move: the symbol
+    /// `1 − ε sin⁶(θ/2)` takes the fraction ε out of the saw-tooth (θ = π) and leaves long
+    /// modes alone (θ = π/8: 1.4e-6 ε); polynomials of degree ≤ 5 pass unchanged. The
+    /// `aligned` mobility leaves the saw-tooth to the explicit force, which the kernel hardly
+    /// sees on a wall along grid lines, so nothing else damps it once the walls move off the
+    /// lines (docs/ib.md §12, "Saw-tooth damping"). A closed curve keeps `ΣU` exactly; an
+    /// open one is damped only where the full stencil fits (its three end points on each
+    /// side are left as they are). Indices, not arc length: the walls' points are uniform.
+    pub fn damp_saw_tooth(&mut self, u: &mut [[f64; 2]]) {
+        let n = u.len();
+        let weight = self.saw_tooth_damping / 64.0;
+        if weight == 0.0 || n < 7 || self.undamped.len() != n {
+            return;
+        }
+        self.undamped.copy_from_slice(u);
+        let old = &self.undamped;
+        let (first, last) = if self.closed { (0, n) } else { (3, n - 3) };
+        for (k, uk) in u.iter_mut().enumerate().take(last).skip(first) {
+            let at = |j: usize| old[(k + n + j - 3) % n];
+            for c in 0..2 {
+                let d6 = at(0)[c] + at(6)[c] - 6.0 * (at(1)[c] + at(5)[c])
+                    + 15.0 * (at(2)[c] + at(4)[c])
+                    - 20.0 * at(3)[c];
+                uk[c] += weight * d6;
+            }
         }
     }
 
@@ -197,15 +235,30 @@ impl StiffWall {
             let interior = if self.closed { 0..n } else { 1..n - 1 };
             for k in interior {
                 let s = beta * self.c_b[k] / self.ds[k].powi(3);
-                // With the smoothed mobility G the operator is GᵀKG, whose vectors are
-                // Gᵀv_k = [a, 1 − 4a, 6a − 2, 1 − 4a, a] at k−2 … k+2; near open ends v_k.
-                let a = self.mobility_smoothing;
-                let wide = a != 0.0 && n >= 5 && (self.closed || (k >= 2 && k + 2 < n));
+                // With the smoothed mobility G (row j: [a_j, 1 − 2a_j, a_j]) the operator is
+                // GᵀKG, whose vectors Gᵀv_k at k−2 … k+2 are [a₋, 1 − 2a₋ − 2a₀,
+                // a₋ + 4a₀ + a₊ − 2, 1 − 2a₊ − 2a₀, a₊] (a₋, a₀, a₊ the weights at k−1, k,
+                // k+1; uniform: [a, 1 − 4a, 6a − 2, 1 − 4a, a]); near open ends v_k.
+                let i = |o: usize| (k + n + o - 2) % n;
+                let a = |o: usize| {
+                    self.point_smoothing
+                        .get(i(o))
+                        .copied()
+                        .unwrap_or(self.mobility_smoothing)
+                };
+                let (am, a0, ap) = (a(1), a(2), a(3));
+                let smoothed = am != 0.0 || a0 != 0.0 || ap != 0.0;
+                let wide = smoothed && n >= 5 && (self.closed || (k >= 2 && k + 2 < n));
                 let (idx, v): ([usize; 5], [f64; 5]) = if wide {
-                    let i = |o: usize| (k + n + o - 2) % n;
                     (
                         [i(0), i(1), i(2), i(3), i(4)],
-                        [a, 1.0 - 4.0 * a, 6.0 * a - 2.0, 1.0 - 4.0 * a, a],
+                        [
+                            am,
+                            1.0 - 2.0 * am - 2.0 * a0,
+                            am + 4.0 * a0 + ap - 2.0,
+                            1.0 - 2.0 * ap - 2.0 * a0,
+                            ap,
+                        ],
                     )
                 } else {
                     let i = |o: usize| (k + n + o - 1) % n;
@@ -512,6 +565,7 @@ pub fn walls_for(
     structures: &[Structure],
     kernel: KernelKind,
     fluid: &FluidSolver,
+    point_smoothing: &[Vec<f64>],
 ) -> Vec<StiffWall> {
     if scheme != IbScheme::Stiff {
         return Vec::new();
@@ -519,10 +573,16 @@ pub fn walls_for(
     let m_f = StiffWall::fluid_mass(fluid.params.density, fluid.grid.h(), kernel);
     structures
         .iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(i, s)| {
             let m_a = mobility.mass_fraction() * m_f;
             let mut wall = StiffWall::new(&s.curve, s.penalty.as_ref(), m_a);
             wall.mobility_smoothing = mobility.smoothing();
+            match point_smoothing.get(i) {
+                Some(a) if a.len() == s.curve.len() => wall.point_smoothing = a.clone(),
+                _ => {}
+            }
+            wall.saw_tooth_damping = mobility.saw_tooth_damping();
             wall
         })
         .collect()

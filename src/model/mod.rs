@@ -78,6 +78,9 @@ pub struct Model {
     /// the run (`[solver] max_unconverged_steps`; 0: never).
     pub max_unconverged_steps: usize,
     pub ib: IbParams,
+    /// Per curve, the stiff filter's smoothing weight at each point, from the saw-tooth
+    /// visibility at the initial positions (`[ib] stiff_mobility`; empty: uniform).
+    pub stiff_point_smoothing: Vec<Vec<f64>>,
     pub output: OutputPlan,
     pub initial: InitialCondition,
     pub exact: Option<ExactSolution>,
@@ -177,6 +180,7 @@ impl Model {
             &visibility,
             &structures,
         ));
+        let stiff_point_smoothing = structures::stiff_point_smoothing(&ib, &visibility);
         let (inlet_waveform, pressure_waveform) =
             resolve_waveforms(scene, origin, open_boundary.as_ref())?;
         let scenario = resolve_scenario(
@@ -211,6 +215,7 @@ impl Model {
             solver,
             max_unconverged_steps: scene.solver.max_unconverged_steps,
             ib,
+            stiff_point_smoothing,
             output: OutputPlan::from_scene(scene),
             initial: scene.initial.clone().into(),
             structures,

@@ -9,7 +9,9 @@ use crate::grid::{BoundaryConditions, Grid};
 use crate::ib::coupling::normal_faces_active;
 use crate::ib::forces::{build_forces, LagrangianForce, PenaltyMass};
 use crate::ib::stability::{DtLimit, StabilityContext};
-use crate::ib::stiff::mobility::{saw_tooth_visibility, SAW_TOOTH_VISIBILITY_LIMIT};
+use crate::ib::stiff::mobility::{
+    curve_visibility, saw_tooth_visibility_per_point, SAW_TOOTH_VISIBILITY_LIMIT,
+};
 use crate::ib::stiff::StiffMobility;
 use crate::ib::transfer::TransferGrid;
 use crate::ib::IbScheme;
@@ -110,7 +112,7 @@ pub fn structure_effects(
     density: f64,
     ib: &IbParams,
     grid: &Grid,
-    visibility: &[Option<f64>],
+    visibility: &[Option<Vec<f64>>],
     s: &Structures,
 ) -> Vec<Effect> {
     let (penalty_k, scheme) = (ib.penalty_stiffness, ib.scheme);
@@ -128,7 +130,7 @@ pub fn structure_effects(
         let penalty = PenaltyMass::from_curve(curve, penalty_k);
         let stiff_damping_limit =
             crate::ib::stiff::explicit_damping_limit(curve, penalty.as_ref(), &context);
-        let mobility = visibility[index].map_or(String::new(), |v| {
+        let mobility = visibility[index].as_deref().map_or(String::new(), |v| {
             format!("; {}", ib.stiff_mobility.describe(v))
         });
         let detail = format!(
@@ -179,14 +181,15 @@ pub fn structure_effects(
     out
 }
 
-/// Per curve under the stiff scheme (else `None`), how much of a saw-tooth force the kernel
-/// passes to the fluid and back ([`saw_tooth_visibility`], at the initial positions).
+/// Per curve under the stiff scheme (else `None`), point by point, how much of a saw-tooth
+/// force the kernel passes to the fluid and back ([`saw_tooth_visibility_per_point`], at the
+/// initial positions).
 pub fn saw_tooth_visibilities(
     ib: &IbParams,
     grid: &Grid,
     bc: &BoundaryConditions,
     s: &Structures,
-) -> Vec<Option<f64>> {
+) -> Vec<Option<Vec<f64>>> {
     if ib.scheme != IbScheme::Stiff {
         return vec![None; s.curves.len()];
     }
@@ -194,7 +197,23 @@ pub fn saw_tooth_visibilities(
     let kernel = ib.kernel.kernel();
     s.curves
         .iter()
-        .map(|c| Some(saw_tooth_visibility(&transfer, grid, kernel, &c.x, &c.ds)))
+        .map(|c| {
+            Some(saw_tooth_visibility_per_point(
+                &transfer, grid, kernel, &c.x, &c.ds,
+            ))
+        })
+        .collect()
+}
+
+/// Per curve, the stiff filter's per-point smoothing weights ([`StiffMobility::point_smoothing`];
+/// empty: the mobility's uniform weight).
+pub fn stiff_point_smoothing(ib: &IbParams, visibility: &[Option<Vec<f64>>]) -> Vec<Vec<f64>> {
+    visibility
+        .iter()
+        .map(|v| {
+            v.as_deref()
+                .map_or_else(Vec::new, |v| ib.stiff_mobility.point_smoothing(v))
+        })
         .collect()
 }
 
@@ -202,7 +221,7 @@ pub fn saw_tooth_visibilities(
 /// refused for such a curve, with the measured visibility.
 pub fn check_stiff_mobility(
     ib: &IbParams,
-    visibility: &[Option<f64>],
+    visibility: &[Option<Vec<f64>>],
     s: &Structures,
 ) -> Result<(), String> {
     if ib.stiff_mobility != StiffMobility::Aligned {
@@ -210,6 +229,7 @@ pub fn check_stiff_mobility(
     }
     for (curve, v) in s.curves.iter().zip(visibility) {
         // A NaN visibility (an unmeasurable curve) is refused too.
+        let v = v.as_deref().map(curve_visibility);
         if let Some(v) = v.filter(|v| v.is_nan() || *v >= SAW_TOOTH_VISIBILITY_LIMIT) {
             return Err(format!(
                 "\"aligned\" leaves the walls' saw-tooth to the explicit force, but curve \"{}\" \

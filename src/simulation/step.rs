@@ -447,7 +447,10 @@ fn build_ib(model: &Model, fluid: &FluidSolver) -> Result<Option<IbSystem>, RunE
         fluid,
         &model.solver,
     )
-    .map(|ib| Some(ib.with_stiff_mobility(model.ib.stiff_mobility, fluid)))
+    .map(|ib| {
+        let smoothing = &model.stiff_point_smoothing;
+        Some(ib.with_stiff_mobility(model.ib.stiff_mobility, smoothing, fluid))
+    })
     .map_err(|e| RunError::Failed(e.to_string()))
 }
 

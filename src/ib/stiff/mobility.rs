@@ -9,16 +9,19 @@
 //!   (a = 3/16) and θ = ½. Needed where the kernel *sees* the saw-tooth (walls oblique to the
 //!   grid or curved, open ends): leaving it explicit there is unstable.
 //! - `aligned`: a = 1/4 (the saw-tooth left to the explicit force) and θ = 1, the bound of the
-//!   local model. For walls along grid lines with their points half a cell apart, where the
-//!   kernel cannot see the saw-tooth at all (the alternating forces cancel on every grid node)
-//!   and filtering it only changes how the wall moves: on the paper's grid at Δt = 5e-5 the
-//!   first cycle's diameter change is 1.7 % from the explicit run at the paper's Δt instead
-//!   of 12.6 %. The model refuses it for a curve whose [`saw_tooth_visibility`] is not below
-//!   [`SAW_TOOTH_VISIBILITY_LIMIT`]. Only marginally stable there: the visibility is that of
-//!   the starting positions and rises to ≈ 1e-2 once the walls move; the penalty-stretch
-//!   guard has stopped the paper's case anywhere from t = 0.60 s to 2.14 s depending on
-//!   round-off (docs/validation.md, "Three cycles with `aligned`"). A measurement option,
-//!   not one for production runs.
+//!   local model, at the points where the kernel cannot see the saw-tooth: walls along grid
+//!   lines with their points half a cell apart (the alternating forces cancel on every grid
+//!   node), where filtering it only changes how the wall moves. On the paper's grid at
+//!   Δt = 5e-5 a = 1/4 everywhere put the first cycle's diameter change 1.7 % from the explicit
+//!   run at the paper's Δt instead of 12.6 %, but it was only marginally stable: the moving
+//!   wall's saw-tooth grows visible (1e-2) first at the tapers and the reservoirs' bends, and
+//!   the penalty-stretch guard stopped the run there anywhere from t = 0.55 s to 2.14 s.
+//!   So the weight is chosen **per point** from the point's own visibility at the start
+//!   ([`StiffMobility::point_smoothing`]): 1/4 below [`POINT_VISIBILITY_LIMIT`], the smoothed
+//!   weight elsewhere; and [`SAW_TOOTH_DAMPING`] of the saw-tooth is taken out of the wall
+//!   velocity each step. That ran the paper's three cycles (docs/ib.md §12, "Per point").
+//!   The model refuses `aligned` for a curve whose [`saw_tooth_visibility`] is not below
+//!   [`SAW_TOOTH_VISIBILITY_LIMIT`].
 
 use super::{ASSUMED_MASS_FRACTION, MOBILITY_SMOOTHING};
 use crate::grid::Grid;
@@ -31,6 +34,25 @@ use crate::ib::transfer::{SpreadStrategy, TransferGrid, TransferScratch};
 /// unstable at 2× the bending limit.
 pub const SAW_TOOTH_VISIBILITY_LIMIT: f64 = 1e-3;
 
+/// Under `aligned`, the fraction of the wall velocity's saw-tooth removed per step
+/// ([`super::StiffWall::damp_saw_tooth`]). Measured at 256×1024, Δt = 5e-5 against the paper's
+/// Δt (docs/ib.md §12, "Per point"): 0.1 with the sixth difference leaves the first 0.2 s as
+/// accurate as undamped `aligned` (largest diameter difference 5.3e-3 against 5.7e-3 cm;
+/// smoothed 1.9e-2), while the fourth difference at full strength costs most of that accuracy
+/// (1.4e-2). Alone it does not stabilise a = 1/4 everywhere (stopped at 0.55–0.84 s in three
+/// runs); with the per-point weights it lowers the third systole's peak speed (134 against
+/// 151 cm/s without it).
+pub const SAW_TOOTH_DAMPING: f64 = 0.1;
+
+/// A point whose own saw-tooth visibility is at or above this keeps the smoothed weight under
+/// `aligned` ([`StiffMobility::point_smoothing`]). Measured on the normal artery at 256×1024
+/// (docs/ib.md §12, "Per point"): at the start the artery's straight run 1.9e-6 and the
+/// straight pieces beside the bridges ≤ 4e-6, against 2e-5–3.7e-4 at the tapers and 4e-5–1.8e-4
+/// along the reservoirs' bends; after 25 ms of motion the tapers reach 1e-2 and the straight run
+/// 2–4e-3. A quarter of the points (the reservoirs and the tapers) keep 3/16 at every grid
+/// from 32×128 to 256×1024.
+pub const POINT_VISIBILITY_LIMIT: f64 = 1e-5;
+
 /// `[ib] stiff_mobility`: the stiff filter's mobility along the walls.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -38,8 +60,8 @@ pub enum StiffMobility {
     /// a = 3/16, θ = ½: any wall.
     #[default]
     Smoothed,
-    /// a = 1/4, θ = 1: walls whose saw-tooth the kernel does not see; single-cycle runs (it
-    /// drifts unstable over three cycles on the paper's grid).
+    /// a = 1/4 where a point's saw-tooth is hidden from the kernel (3/16 elsewhere), θ = 1,
+    /// and a small damping of the wall velocity's saw-tooth: walls along grid lines.
     Aligned,
 }
 
@@ -59,6 +81,36 @@ impl StiffMobility {
         }
     }
 
+    /// Fraction of the saw-tooth taken out of the wall velocity per step
+    /// ([`super::StiffWall::damp_saw_tooth`]): none where the mobility filters it.
+    pub fn saw_tooth_damping(self) -> f64 {
+        match self {
+            StiffMobility::Smoothed => 0.0,
+            StiffMobility::Aligned => SAW_TOOTH_DAMPING,
+        }
+    }
+
+    /// Per point, the weight `a` of the smoothing: under `aligned`, 1/4 only where the point's
+    /// own [`saw_tooth_visibility_per_point`] is below [`POINT_VISIBILITY_LIMIT`] (the wall
+    /// runs along a grid line there) and the smoothed mobility's weight elsewhere (the
+    /// tapers, bends and ends, where the moving wall's saw-tooth grows visible first).
+    /// Empty under `smoothed` (its weight is uniform).
+    pub fn point_smoothing(self, visibility: &[f64]) -> Vec<f64> {
+        match self {
+            StiffMobility::Smoothed => Vec::new(),
+            StiffMobility::Aligned => visibility
+                .iter()
+                .map(|&v| {
+                    if v < POINT_VISIBILITY_LIMIT {
+                        self.smoothing()
+                    } else {
+                        MOBILITY_SMOOTHING
+                    }
+                })
+                .collect(),
+        }
+    }
+
     /// θ in the assumed mass `m_a = θ m_f`.
     pub fn mass_fraction(self) -> f64 {
         match self {
@@ -68,7 +120,8 @@ impl StiffMobility {
     }
 
     /// One line for `check`: the choice and the curve's measured visibility.
-    pub fn describe(self, visibility: f64) -> String {
+    pub fn describe(self, per_point: &[f64]) -> String {
+        let visibility = curve_visibility(per_point);
         let aligned = visibility < SAW_TOOTH_VISIBILITY_LIMIT;
         let verdict = match (self, aligned) {
             (_, false) => "seen by the kernel",
@@ -77,10 +130,22 @@ impl StiffMobility {
                 "aligned with the grid: `ib.stiff_mobility = \"aligned\"` would leave it explicit"
             }
         };
+        let weights = match self {
+            StiffMobility::Smoothed => format!("a = {}", self.smoothing()),
+            StiffMobility::Aligned => {
+                let points = per_point.iter().filter(|&&v| v < POINT_VISIBILITY_LIMIT);
+                format!(
+                    "a = {} on {} of {} points, {MOBILITY_SMOOTHING} where a point shows its \
+                     saw-tooth",
+                    self.smoothing(),
+                    points.count(),
+                    per_point.len()
+                )
+            }
+        };
         format!(
-            "stiff filter mobility {} (a = {}, θ = {}); saw-tooth visibility {visibility:.1e}: {verdict}",
+            "stiff filter mobility {} ({weights}, θ = {}); saw-tooth visibility {visibility:.1e}: {verdict}",
             self.name(),
-            self.smoothing(),
             self.mass_fraction()
         )
     }
@@ -99,10 +164,36 @@ pub fn saw_tooth_visibility(
     x: &[[f64; 2]],
     ds: &[f64],
 ) -> f64 {
-    let n = x.len();
-    if n < 2 {
+    curve_visibility(&saw_tooth_visibility_per_point(
+        transfer, grid, kernel, x, ds,
+    ))
+}
+
+/// A curve's visibility from its points': the largest, +∞ if any is NaN or the curve has
+/// fewer than two points.
+pub fn curve_visibility(per_point: &[f64]) -> f64 {
+    if per_point.len() < 2 {
         return f64::INFINITY;
     }
+    per_point.iter().fold(0.0, |worst: f64, &v| {
+        if v.is_nan() {
+            f64::INFINITY
+        } else {
+            worst.max(v)
+        }
+    })
+}
+
+/// [`saw_tooth_visibility`] point by point (the larger of the two components; NaN where the
+/// uniform response vanishes).
+pub fn saw_tooth_visibility_per_point(
+    transfer: &TransferGrid,
+    grid: &Grid,
+    kernel: &dyn Kernel,
+    x: &[[f64; 2]],
+    ds: &[f64],
+) -> Vec<f64> {
+    let n = x.len();
     let (mut fu, mut fv) = (grid.u_array(), grid.v_array());
     let mut scratch = TransferScratch::new();
     let mut force = vec![[0.0; 2]; n];
@@ -121,20 +212,20 @@ pub fn saw_tooth_visibility(
         transfer.interpolate(kernel, fu.view(), fv.view(), x, &mut back);
         back.iter().map(|b| b[c]).collect()
     };
-    let mut worst: f64 = 0.0;
+    let mut per_point = vec![0.0f64; n];
     for c in 0..2 {
         let uniform = response(c, false);
         let alternating = response(c, true);
         for (k, (a, u)) in alternating.iter().zip(&uniform).enumerate() {
             let v = (sign(k) * a / u).abs();
-            worst = if v.is_nan() {
-                f64::INFINITY
+            per_point[k] = if v.is_nan() {
+                f64::NAN
             } else {
-                worst.max(v)
+                per_point[k].max(v)
             };
         }
     }
-    worst
+    per_point
 }
 
 #[cfg(test)]

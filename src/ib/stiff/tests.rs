@@ -364,3 +364,140 @@ fn stiff_limits_drop_bending_and_the_massive_side_of_the_penalty() {
         .any(|l| (l.dt - 2.0 * (mf / 4e8).sqrt()).abs() < 1e-15));
     assert_eq!(limits.len(), 3, "{names:?}"); // target, penalty, combined
 }
+
+fn damped_wall(closed: bool, n: usize, eps: f64) -> StiffWall {
+    let mut w = StiffWall::new(&bending_curve(closed, n), None, 1.0);
+    w.saw_tooth_damping = eps;
+    w
+}
+
+#[test]
+fn saw_tooth_damping_scales_each_mode_by_its_symbol() {
+    let (n, eps) = (64, 0.1);
+    let mut w = damped_wall(true, n, eps);
+    // Mode m of a closed curve: θ = 2πm/n, scaled by exactly 1 − ε sin⁶(θ/2).
+    for m in [1usize, 4, 16, 31, 32] {
+        let theta = std::f64::consts::TAU * m as f64 / n as f64;
+        let mode = |k: usize| [(theta * k as f64).cos(), 2.0 * (theta * k as f64).sin()];
+        let mut u: Vec<[f64; 2]> = (0..n).map(mode).collect();
+        let sum_before: [f64; 2] = u.iter().fold([0.0; 2], |a, x| [a[0] + x[0], a[1] + x[1]]);
+        w.damp_saw_tooth(&mut u);
+        let factor = 1.0 - eps * (theta / 2.0).sin().powi(6);
+        for (k, x) in u.iter().enumerate() {
+            let want = mode(k);
+            assert!((x[0] - factor * want[0]).abs() < 1e-13, "m = {m}, k = {k}");
+            assert!((x[1] - factor * want[1]).abs() < 1e-13, "m = {m}, k = {k}");
+        }
+        let sum_after: [f64; 2] = u.iter().fold([0.0; 2], |a, x| [a[0] + x[0], a[1] + x[1]]);
+        for c in 0..2 {
+            assert!(
+                (sum_after[c] - factor * sum_before[c]).abs() < 1e-11,
+                "m = {m}"
+            );
+        }
+    }
+    // The saw-tooth loses exactly ε.
+    let mut saw: Vec<[f64; 2]> = (0..n).map(|k| [(-1f64).powi(k as i32), 0.5]).collect();
+    w.damp_saw_tooth(&mut saw);
+    for (k, x) in saw.iter().enumerate() {
+        assert!((x[0] - (1.0 - eps) * (-1f64).powi(k as i32)).abs() < 1e-14);
+        assert!((x[1] - 0.5).abs() < 1e-14);
+    }
+}
+
+#[test]
+fn saw_tooth_damping_keeps_quintics_and_the_open_ends() {
+    let n = 40;
+    let mut w = damped_wall(false, n, 0.1);
+    let quintic = |k: usize| {
+        let s = k as f64 / n as f64;
+        [1.0 + s - 3.0 * s.powi(3) + 2.0 * s.powi(5), s * s]
+    };
+    let mut u: Vec<[f64; 2]> = (0..n).map(quintic).collect();
+    w.damp_saw_tooth(&mut u);
+    for (k, x) in u.iter().enumerate() {
+        let want = quintic(k);
+        assert!(
+            (x[0] - want[0]).abs() < 1e-13 && (x[1] - want[1]).abs() < 1e-13,
+            "k = {k}"
+        );
+    }
+    // A saw-tooth is damped inside and left alone on the three end points of each side.
+    let mut saw: Vec<[f64; 2]> = (0..n).map(|k| [(-1f64).powi(k as i32), 0.0]).collect();
+    w.damp_saw_tooth(&mut saw);
+    for (k, x) in saw.iter().enumerate() {
+        let sign = (-1f64).powi(k as i32);
+        let want = if (3..n - 3).contains(&k) { 0.9 } else { 1.0 };
+        assert!((x[0] - want * sign).abs() < 1e-14, "k = {k}");
+    }
+}
+
+#[test]
+fn only_the_aligned_mobility_damps_the_saw_tooth() {
+    assert_eq!(StiffMobility::Smoothed.saw_tooth_damping(), 0.0);
+    assert!(StiffMobility::Aligned.saw_tooth_damping() > 0.0);
+    let mut w = damped_wall(true, 16, 0.0);
+    let mut saw: Vec<[f64; 2]> = (0..16).map(|k| [(-1f64).powi(k as i32), 0.0]).collect();
+    let before = saw.clone();
+    w.damp_saw_tooth(&mut saw);
+    assert_eq!(saw, before);
+}
+
+#[test]
+fn per_point_smoothing_reduces_to_the_uniform_one_and_keeps_symmetry_and_total_force() {
+    let dt = 1e-4;
+    for closed in [true, false] {
+        let c = bending_curve(closed, 40);
+        let uniform = StiffWall::new(&c, None, 0.02);
+        let mut same = StiffWall::new(&c, None, 0.02);
+        same.point_smoothing = vec![uniform.mobility_smoothing; c.len()];
+        let (a, b) = (uniform.matrix(dt).to_dense(), same.matrix(dt).to_dense());
+        assert_eq!(a, b, "closed = {closed}");
+        // Mixed weights (aligned stretch inside a smoothed curve): still symmetric, and the
+        // bending part annihilates a uniform load (row sums are the diagonal Δs).
+        let mut mixed = StiffWall::new(&c, None, 0.02);
+        mixed.point_smoothing = (0..c.len())
+            .map(|k| {
+                if (10..25).contains(&k) {
+                    0.25
+                } else {
+                    MOBILITY_SMOOTHING
+                }
+            })
+            .collect();
+        let m = mixed.matrix(dt).to_dense();
+        let n = c.len();
+        for i in 0..n {
+            let row: f64 = (0..n).map(|j| m[[i, j]]).sum();
+            assert!((row - c.ds[i]).abs() < 1e-9 * m[[i, i]], "row {i}: {row}");
+            for j in 0..n {
+                assert!((m[[i, j]] - m[[j, i]]).abs() <= 1e-12 * m[[i, i]].abs());
+            }
+        }
+        assert_ne!(m, a, "the mixed weights change the operator");
+    }
+}
+
+#[test]
+fn aligned_keeps_the_smoothed_weight_where_a_point_shows_its_saw_tooth() {
+    let visibility = [
+        0.0,
+        0.5 * mobility::POINT_VISIBILITY_LIMIT,
+        mobility::POINT_VISIBILITY_LIMIT,
+        1e-2,
+        f64::NAN,
+    ];
+    let aligned = StiffMobility::Aligned.point_smoothing(&visibility);
+    assert_eq!(
+        aligned,
+        [
+            0.25,
+            0.25,
+            MOBILITY_SMOOTHING,
+            MOBILITY_SMOOTHING,
+            MOBILITY_SMOOTHING
+        ]
+    );
+    let smoothed = StiffMobility::Smoothed.point_smoothing(&visibility);
+    assert!(smoothed.iter().all(|&a| a == MOBILITY_SMOOTHING));
+}
