@@ -171,11 +171,11 @@ impl StiffWall {
         let (first, last) = if self.closed { (0, n) } else { (3, n - 3) };
         for (k, uk) in u.iter_mut().enumerate().take(last).skip(first) {
             let at = |j: usize| old[(k + n + j - 3) % n];
-            for c in 0..2 {
+            for (c, value) in uk.iter_mut().enumerate() {
                 let d6 = at(0)[c] + at(6)[c] - 6.0 * (at(1)[c] + at(5)[c])
                     + 15.0 * (at(2)[c] + at(4)[c])
                     - 20.0 * at(3)[c];
-                uk[c] += weight * d6;
+                *value += weight * d6;
             }
         }
     }

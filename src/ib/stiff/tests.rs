@@ -437,7 +437,7 @@ fn only_the_aligned_mobility_damps_the_saw_tooth() {
     assert_eq!(StiffMobility::Smoothed.saw_tooth_damping(), 0.0);
     assert!(StiffMobility::Aligned.saw_tooth_damping() > 0.0);
     let mut w = damped_wall(true, 16, 0.0);
-    let mut saw: Vec<[f64; 2]> = (0..16).map(|k| [(-1f64).powi(k as i32), 0.0]).collect();
+    let mut saw: Vec<[f64; 2]> = (0..16).map(|k| [(-1f64).powi(k), 0.0]).collect();
     let before = saw.clone();
     w.damp_saw_tooth(&mut saw);
     assert_eq!(saw, before);
