@@ -157,7 +157,7 @@ impl StiffWall {
     /// modes alone (θ = π/8: 1.4e-6 ε); polynomials of degree ≤ 5 pass unchanged. The
     /// `aligned` mobility leaves the saw-tooth to the explicit force, which the kernel hardly
     /// sees on a wall along grid lines, so nothing else damps it once the walls move off the
-    /// lines (docs/ib.md §12, "Saw-tooth damping"). A closed curve keeps `ΣU` exactly; an
+    /// lines (docs/ib.md §12, "Per point"). A closed curve keeps `ΣU` exactly; an
     /// open one is damped only where the full stencil fits (its three end points on each
     /// side are left as they are). Indices, not arc length: the walls' points are uniform.
     pub fn damp_saw_tooth(&mut self, u: &mut [[f64; 2]]) {
@@ -578,9 +578,8 @@ pub fn walls_for(
             let m_a = mobility.mass_fraction() * m_f;
             let mut wall = StiffWall::new(&s.curve, s.penalty.as_ref(), m_a);
             wall.mobility_smoothing = mobility.smoothing();
-            match point_smoothing.get(i) {
-                Some(a) if a.len() == s.curve.len() => wall.point_smoothing = a.clone(),
-                _ => {}
+            if let Some(a) = point_smoothing.get(i).filter(|a| a.len() == s.curve.len()) {
+                wall.point_smoothing = a.clone();
             }
             wall.saw_tooth_damping = mobility.saw_tooth_damping();
             wall
