@@ -41,7 +41,8 @@ pub const SAW_TOOTH_VISIBILITY_LIMIT: f64 = 1e-3;
 /// smoothed 1.9e-2), while the fourth difference at full strength costs most of that accuracy
 /// (1.4e-2). Alone it does not stabilise a = 1/4 everywhere (stopped at 0.55–0.84 s in three
 /// runs); with the per-point weights it lowers the third systole's peak speed (134 against
-/// 151 cm/s without it).
+/// 151 cm/s without it) and costs 2 % of the first cycle's diameter change (4.32 against
+/// 4.24 %; the explicit run at the paper's Δt: 4.05 %).
 pub const SAW_TOOTH_DAMPING: f64 = 0.1;
 
 /// A point whose own saw-tooth visibility is at or above this keeps the smoothed weight under
