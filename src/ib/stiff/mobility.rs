@@ -20,7 +20,7 @@
 //!   ([`StiffMobility::point_smoothing`]): 1/4 below [`POINT_VISIBILITY_LIMIT`], the smoothed
 //!   weight elsewhere; and [`SAW_TOOTH_DAMPING`] of the saw-tooth is taken out of the wall
 //!   velocity each step. That ran the paper's three cycles (docs/ib.md §12, "Per point").
-//!   The model refuses `aligned` for a curve whose [`saw_tooth_visibility`] is not below
+//!   The model refuses `aligned` for a curve whose [`curve_visibility`] is not below
 //!   [`SAW_TOOTH_VISIBILITY_LIMIT`].
 
 use super::{ASSUMED_MASS_FRACTION, MOBILITY_SMOOTHING};
@@ -152,24 +152,6 @@ impl StiffMobility {
     }
 }
 
-/// How much of a saw-tooth force along the curve the fluid receives and hands back, relative
-/// to a uniform force: `max_k |(−1)^k (JS s)_k| / |(JS 1)_k|` over the points and both
-/// components, `J S` the interpolation of the spread force. 0 for a curve along a grid line
-/// with the points half a cell apart (by the partition of unity the alternating forces cancel
-/// on every grid node); an open curve's ends and a closed curve with an odd number of points
-/// see it.
-pub fn saw_tooth_visibility(
-    transfer: &TransferGrid,
-    grid: &Grid,
-    kernel: &dyn Kernel,
-    x: &[[f64; 2]],
-    ds: &[f64],
-) -> f64 {
-    curve_visibility(&saw_tooth_visibility_per_point(
-        transfer, grid, kernel, x, ds,
-    ))
-}
-
 /// A curve's visibility from its points': the largest, +∞ if any is NaN or the curve has
 /// fewer than two points.
 pub fn curve_visibility(per_point: &[f64]) -> f64 {
@@ -185,8 +167,12 @@ pub fn curve_visibility(per_point: &[f64]) -> f64 {
     })
 }
 
-/// [`saw_tooth_visibility`] point by point (the larger of the two components; NaN where the
-/// uniform response vanishes).
+/// How much of a saw-tooth force along the curve the fluid receives and hands back at each
+/// point, relative to a uniform force: `|(−1)^k (JS s)_k| / |(JS 1)_k|`, the larger of the two
+/// components, `J S` the interpolation of the spread force (NaN where the uniform response
+/// vanishes; [`curve_visibility`] takes the curve's). 0 for a curve along a grid line with the
+/// points half a cell apart (by the partition of unity the alternating forces cancel on every
+/// grid node); an open curve's ends and a closed curve with an odd number of points see it.
 pub fn saw_tooth_visibility_per_point(
     transfer: &TransferGrid,
     grid: &Grid,
@@ -235,6 +221,19 @@ mod tests {
     use crate::ib::kernels::KernelKind;
 
     const N: usize = 64;
+
+    /// The curve's visibility: [`curve_visibility`] of its points'.
+    fn saw_tooth_visibility(
+        transfer: &TransferGrid,
+        grid: &Grid,
+        kernel: &dyn Kernel,
+        x: &[[f64; 2]],
+        ds: &[f64],
+    ) -> f64 {
+        curve_visibility(&saw_tooth_visibility_per_point(
+            transfer, grid, kernel, x, ds,
+        ))
+    }
 
     fn periodic_box() -> (Grid, TransferGrid) {
         let grid = Grid::new([0.0, 1.0], [0.0, 1.0], [N, N], [true, true]);
