@@ -354,43 +354,13 @@ where
         .reduce(|| 0.0, f64::max)
 }
 
-/// [`par_free_runs`] over two arrays of the same layout at once: `kernel(start, run, side)`
-/// fills the run of `out` and may read and write the same positions of `side` (a history
-/// updated in place). Positions that are not free are zeroed in `out` and left alone in
-/// `side`.
-pub fn par_free_runs_with<const T: bool, K>(
-    out: &mut [f64],
-    side: &mut [f64],
-    width: usize,
-    f: &ComponentFrame,
-    kernel: K,
-) where
-    K: Fn(usize, &mut [f64], &mut [f64]) + Sync,
-{
-    use rayon::prelude::*;
-    out.par_chunks_mut(width)
-        .zip(side.par_chunks_mut(width))
-        .enumerate()
-        .with_min_len(crate::grid::par_min_rows(width))
-        .for_each(|(r, (row, side_row))| {
-            row_runs::<T>(r, width, f, |range, free| {
-                if free {
-                    let start = r * width + range.start;
-                    kernel(start, &mut row[range.clone()], &mut side_row[range]);
-                } else {
-                    row[range].fill(0.0);
-                }
-            });
-        });
-}
-
 /// Splits memory row `r` (of `width` stored values, orientation `T`) into ranges that are
 /// visited in order: `visit(range, true)` for each run of free faces, `visit(range, false)`
 /// for the stored positions between them (prescribed faces, ghosts). In the transposed
 /// orientation an edge memory row that may mix free and prescribed faces is split face by
 /// face.
 #[inline(always)]
-fn row_runs<const T: bool>(
+pub(super) fn row_runs<const T: bool>(
     r: usize,
     width: usize,
     f: &ComponentFrame,

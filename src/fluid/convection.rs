@@ -8,7 +8,7 @@
 //!   second-order extrapolation limited by van Leer's limiter (TVD); first-order upwind where
 //!   the far upwind value lies beyond the ghost layer. Dissipative where the solution is rough.
 
-use super::component::{par_free_runs, ComponentFrame, Map};
+use super::component::{row_runs, ComponentFrame, Map};
 use crate::grid::SideBc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -22,12 +22,37 @@ pub enum ConvectionScheme {
 ///
 /// `a` is the component (flat, memory rows of `wa`), `b` the other component (rows of `wb`),
 /// both read in `a`'s frame through [`Map`]`<T>`. The upwind form shares the fluxes between
-/// memory rows through `cross` (same layout as `a`), filled beforehand by
-/// [`cross_fluxes`]; the centred form does not read it.
+/// memory rows through a [`CrossRows`] window, filled beforehand row by row by
+/// [`Convection::cross_row`]; the centred form does not read it.
 pub struct Convection<'a, const T: bool> {
     fluxes: Fluxes<'a, T>,
     scheme: ConvectionScheme,
-    cross: &'a [f64],
+}
+
+/// The upwind form's fluxes through the interfaces between memory rows for a few consecutive
+/// memory rows (a block of the predictor and the row before it): `data` holds memory rows
+/// `first_row, first_row + 1, …` of a component's layout, so the flux above (u) or right of
+/// (v) the face of flat index `k` is `data[k − first_row·width]`.
+pub struct CrossRows<'a> {
+    data: &'a [f64],
+    first_flat: isize,
+}
+
+impl<'a> CrossRows<'a> {
+    /// `first_row` may be −1: a block starting at memory row 0 keeps a slot for the row
+    /// before it, which no free face reads (row 0 is a ghost row).
+    pub fn new(data: &'a [f64], first_row: isize, width: usize) -> Self {
+        CrossRows {
+            data,
+            first_flat: first_row * width as isize,
+        }
+    }
+
+    #[inline(always)]
+    fn slice(&self, k: usize, n: usize) -> &[f64] {
+        let i = (k as isize - self.first_flat) as usize;
+        &self.data[i..i + n]
+    }
 }
 
 impl<'a, const T: bool> Convection<'a, T> {
@@ -38,72 +63,67 @@ impl<'a, const T: bool> Convection<'a, T> {
         wb: usize,
         f: &'a ComponentFrame<'a>,
         scheme: ConvectionScheme,
-        cross: &'a [f64],
     ) -> Self {
         Convection {
             fluxes: Fluxes::new(a, wa, b, wb, f),
             scheme,
-            cross,
         }
+    }
+
+    /// Whether [`Self::run`] reads the fluxes between memory rows (the upwind form).
+    pub fn uses_cross_rows(&self) -> bool {
+        self.scheme == ConvectionScheme::Upwind
     }
 
     /// `out[q] = (u·∇)a` at the free faces `start..start + out.len()`, a run of one memory
-    /// row (or part of one) as [`super::component::par_free_runs`] visits them. A run cut in
-    /// pieces gives the same values bit for bit: the interface at a cut is recomputed from the
-    /// same data.
+    /// row (or part of one) as [`super::component::row_runs`] splits them, the fluxes
+    /// between memory rows from `cross` (its rows `r − 1` and `r` for a run of row `r`). A
+    /// run cut in pieces gives the same values bit for bit: the interface at a cut is
+    /// recomputed from the same data.
     #[inline(always)]
-    pub fn run(&self, start: usize, out: &mut [f64]) {
+    pub fn run(&self, cross: &CrossRows, start: usize, out: &mut [f64]) {
         match self.scheme {
             ConvectionScheme::Centered => self.fluxes.centered_run(start, out),
-            ConvectionScheme::Upwind => self.fluxes.upwind_run(self.cross, start, out),
+            ConvectionScheme::Upwind => self.fluxes.upwind_run(cross, start, out),
         }
     }
-}
 
-/// The upwind form's fluxes through the interfaces between memory rows, above (u) or right
-/// of (v) each free face, into `cross` at the face's flat index: each is shared by the faces
-/// on either side of its interface, so [`Convection::run`] makes 2 limiter calls per face
-/// instead of 3. Nothing to do for the centred form.
-pub fn cross_fluxes<const T: bool>(
-    a: &[f64],
-    wa: usize,
-    b: &[f64],
-    wb: usize,
-    f: &ComponentFrame,
-    scheme: ConvectionScheme,
-    cross: &mut [f64],
-) {
-    if scheme != ConvectionScheme::Upwind {
-        return;
+    /// The upwind fluxes through the interfaces between memory rows `r` and `r + 1`, above
+    /// (u) or right of (v) each free face of memory row `r`, into `out` (one memory row; the
+    /// positions that are not free faces are zeroed): each is shared by the faces on either
+    /// side of its interface, so [`Self::run`] makes 2 limiter calls per face instead of 3.
+    pub fn cross_row(&self, r: usize, out: &mut [f64]) {
+        let fl = &self.fluxes;
+        let width = fl.ma.width;
+        row_runs::<T>(r, width, fl.f, |range, free| {
+            if !free {
+                return out[range].fill(0.0);
+            }
+            let (start, run) = (r * width + range.start, &mut out[range]);
+            let p0 = start % width;
+            let interior = if !T {
+                fl.above_is_interior(r)
+            } else {
+                fl.right_is_interior(r)
+            };
+            if interior {
+                // Every interface of the run has both far values (a row property here).
+                let (q, t) = if !T {
+                    fl.above_stencils(start, fl.mb.at(r + 1, p0), run.len())
+                } else {
+                    fl.right_stencils(start, run.len())
+                };
+                return interior_fluxes(t, q, run);
+            }
+            for (q, o) in run.iter_mut().enumerate() {
+                *o = if !T {
+                    fl.upwind_above(r, p0 + q, start + q)
+                } else {
+                    fl.upwind_right(r, start + q)
+                };
+            }
+        });
     }
-    let fl = Fluxes::<T>::new(a, wa, b, wb, f);
-    let width = wa;
-    par_free_runs::<T, _>(cross, width, f, |start, run| {
-        let (r, p0) = (start / width, start % width);
-        let interior = if !T {
-            fl.above_is_interior(r)
-        } else {
-            fl.right_is_interior(r)
-        };
-        if interior {
-            // Every interface of the run has both far values (a row property here).
-            let (q, t) = if !T {
-                fl.above_stencils(start, fl.mb.at(r + 1, p0), run.len())
-            } else {
-                fl.right_stencils(start, run.len())
-            };
-            interior_fluxes(t, q, run);
-            return 0.0;
-        }
-        for (q, o) in run.iter_mut().enumerate() {
-            *o = if !T {
-                fl.upwind_above(r, p0 + q, start + q)
-            } else {
-                fl.upwind_right(r, start + q)
-            };
-        }
-        0.0
-    });
 }
 
 /// Faces per piece of a run in [`Convection::run`]'s upwind form, whose interfaces are
@@ -242,12 +262,12 @@ impl<const T: bool> Fluxes<'_, T> {
     /// The upwind form over a run of free faces, in pieces of [`PIECE`] faces: the
     /// interfaces along the memory row are computed into a stack buffer first (vectorised
     /// where both far values exist) and shared by the faces on either side, those between
-    /// memory rows read from `cross` ([`cross_fluxes`]). An edge column (the first or last
+    /// memory rows read from `cross` ([`Convection::cross_row`]). An edge column (the first or last
     /// face of a non-periodic normal axis) may be free in one tangential row and prescribed
     /// in the next (outlet segments): its interfaces with the previous memory row are
     /// computed here, not looked up.
     #[inline(always)]
-    fn upwind_run(&self, cross: &[f64], start: usize, out: &mut [f64]) {
+    fn upwind_run(&self, cross: &CrossRows, start: usize, out: &mut [f64]) {
         for first in (0..out.len()).step_by(PIECE) {
             let n = PIECE.min(out.len() - first);
             self.upwind_piece(cross, start + first, &mut out[first..first + n]);
@@ -255,7 +275,7 @@ impl<const T: bool> Fluxes<'_, T> {
     }
 
     #[inline(always)]
-    fn upwind_piece(&self, cross: &[f64], start: usize, out: &mut [f64]) {
+    fn upwind_piece(&self, cross: &CrossRows, start: usize, out: &mut [f64]) {
         let f = self.f;
         let n = out.len();
         let (sn, st) = (self.ma.sn(), self.ma.st());
@@ -303,7 +323,7 @@ impl<const T: bool> Fluxes<'_, T> {
         // Across: the stored flux of the face one memory row back, unless that row is the
         // first (its interface is a side's) or the face an edge column (computed).
         let back = if T { sn } else { st };
-        across.copy_from_slice(&cross[start - back..start - back + n]);
+        across.copy_from_slice(cross.slice(start - back, n));
         for (q, x) in across.iter_mut().enumerate() {
             let k = start + q;
             if !T {
@@ -315,7 +335,7 @@ impl<const T: bool> Fluxes<'_, T> {
                 *x = self.upwind_right(r - 1, k - sn);
             }
         }
-        let here = &cross[start..start + n];
+        let here = cross.slice(start, n);
         for q in 0..n {
             let (d_along, d_across) = (along[q + 1] - along[q], here[q] - across[q]);
             out[q] = if !T {

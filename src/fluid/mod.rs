@@ -16,6 +16,7 @@ mod params;
 mod predictor;
 mod projection;
 mod relaxation;
+mod row_blocks;
 mod state;
 mod viscous;
 
@@ -35,6 +36,7 @@ use crate::poisson_fft::FftPoisson;
 use component::{fill_ghosts, max_magnitude_outside_free};
 use helmholtz::*;
 use ndarray::{s, Array2, ArrayView2, ArrayViewMut2};
+use row_blocks::RowBlocks;
 
 /// Boundary pressure per face of each side, `[west, east, south, north]`.
 type SideValues = [Vec<f64>; 4];
@@ -82,9 +84,10 @@ pub struct FluidSolver {
     star: StaggeredVelocity,
     rhs: StaggeredVelocity,
     res: StaggeredVelocity,
-    /// The Helmholtz solve's scratch; before it, from `explicit_terms` to the predictor, the
-    /// upwind convection's fluxes between memory rows (nothing is kept across the steps).
+    /// The Helmholtz solve's scratch.
     corr: StaggeredVelocity,
+    /// The predictor's blocks of memory rows, with their scratch.
+    blocks: RowBlocks,
     /// Boundary data at n + 1 with the slip-corrected tangential velocities.
     bc_star: BoundaryConditions,
     rhs_p: Array2<f64>,
@@ -123,6 +126,11 @@ impl FluidSolver {
             PressureSolver::Multigrid => None,
         };
         let zeros = StaggeredVelocity::zeros(&grid);
+        let blocks = RowBlocks::new(
+            [zeros.u.ncols(), zeros.v.ncols()],
+            [zeros.u.nrows(), zeros.v.nrows()],
+            params.convection == Some(ConvectionScheme::Upwind),
+        );
         let p_boundary = side_values(|s| bc.side(s).pressure.clone());
         let mut solver_state = FluidSolver {
             p: grid.cell_array(),
@@ -135,6 +143,7 @@ impl FluidSolver {
             rhs: zeros.clone(),
             res: zeros.clone(),
             corr: zeros,
+            blocks,
             bc_star: bc.clone(),
             p_new: p_boundary.clone(),
             phi_b: p_boundary.clone(),
@@ -286,29 +295,15 @@ impl FluidSolver {
         Ok(stats)
     }
 
-    /// The velocity's ghosts at n, and the upwind convection's fluxes between memory rows
-    /// (into `corr`, free until the viscous solve); the rest of the explicit terms is
-    /// evaluated inside the predictor, where it is consumed.
+    /// The velocity's ghosts at n; the explicit terms themselves are evaluated inside the
+    /// predictor, where they are consumed.
     fn explicit_terms(&mut self) {
         self.fill_velocity_ghosts();
-        let Some(scheme) = self.params.convection else {
-            return;
-        };
-        let grid = &self.grid;
-        let (wu, wv) = (grid.nx + 3, grid.nx + 2);
-        let fu = ComponentFrame::u(grid, &self.bc);
-        let fv = ComponentFrame::v(grid, &self.bc);
-        let (u, v) = (flat(&self.vel.u), flat(&self.vel.v));
-        let (xu, xv) = (flat_mut(&mut self.corr.u), flat_mut(&mut self.corr.v));
-        rayon::join(
-            || convection::cross_fluxes::<false>(u, wu, v, wv, &fu, scheme, xu),
-            || convection::cross_fluxes::<true>(v, wv, u, wu, &fv, scheme, xv),
-        );
     }
 
     /// The predictor's right-hand side in each component's frame, with the pressure at
     /// n − ½ and its boundary values, the explicit terms evaluated on the way and their
-    /// history advanced.
+    /// history advanced: u and v by the same blocks of memory rows.
     fn predictor_rhs(&mut self, dt: f64, force: Option<&StaggeredVelocity>) {
         let grid = &self.grid;
         let (wu, wv, wp) = (grid.nx + 3, grid.nx + 2, grid.nx + 2);
@@ -337,28 +332,38 @@ impl FluidSolver {
         let fv = ComponentFrame::v(grid, &self.bc);
         let (u, v, p) = (flat(&self.vel.u), flat(&self.vel.v), flat(&self.p));
         let force_of = |comp| force.map(|q| comp_slice(q, comp));
-        let inputs_u = predictor::Inputs::<false> {
-            width: wu,
-            a: u,
-            p,
-            p_width: wp,
-            convection: scheme
-                .map(|s| convection::Convection::new(u, wu, v, wv, &fu, s, flat(&self.corr.u))),
-            force: force_of(0),
-        };
-        let (hu, ru) = (flat_mut(&mut self.history.u), flat_mut(&mut self.rhs.u));
-        predictor::assemble_rhs::<false>(&fu, &coef, inputs_u, hu, ru);
-        let inputs_v = predictor::Inputs::<true> {
-            width: wv,
-            a: v,
-            p,
-            p_width: wp,
-            convection: scheme
-                .map(|s| convection::Convection::new(v, wv, u, wu, &fv, s, flat(&self.corr.v))),
-            force: force_of(1),
-        };
-        let (hv, rv) = (flat_mut(&mut self.history.v), flat_mut(&mut self.rhs.v));
-        predictor::assemble_rhs::<true>(&fv, &coef, inputs_v, hv, rv);
+        let predictor_u = predictor::Predictor::new(
+            &fu,
+            &coef,
+            predictor::Inputs::<false> {
+                width: wu,
+                a: u,
+                p,
+                p_width: wp,
+                convection: scheme.map(|s| convection::Convection::new(u, wu, v, wv, &fu, s)),
+                force: force_of(0),
+            },
+        );
+        let predictor_v = predictor::Predictor::new(
+            &fv,
+            &coef,
+            predictor::Inputs::<true> {
+                width: wv,
+                a: v,
+                p,
+                p_width: wp,
+                convection: scheme.map(|s| convection::Convection::new(v, wv, u, wu, &fv, s)),
+                force: force_of(1),
+            },
+        );
+        self.blocks.for_each(
+            [flat_mut(&mut self.rhs.u), flat_mut(&mut self.history.u)],
+            [flat_mut(&mut self.rhs.v), flat_mut(&mut self.history.v)],
+            |bu, bv| {
+                predictor_u.block(bu.rows, bu.out, bu.side, bu.scratch);
+                predictor_v.block(bv.rows, bv.out, bv.side, bv.scratch);
+            },
+        );
         let rho_over_dt = coef.rho / dt;
         for (comp, frame, width) in [(0, &fu, wu), (1, &fv, wv)] {
             let un = comp_slice(&self.vel, comp);

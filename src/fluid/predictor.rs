@@ -1,11 +1,12 @@
-//! The momentum predictor's right-hand side, assembled run by run in parallel together with
+//! The momentum predictor's right-hand side, assembled run by run together with
 //! the explicit terms it consumes: the convective term and the viscous Laplacian of uⁿ are
 //! evaluated where they are used and never stored, and their Adams–Bashforth history is one
 //! array per component, read and rewritten in place.
 
-use super::component::{finite_magnitude, par_free_faces, par_free_runs_with, ComponentFrame, Map};
-use super::convection::Convection;
+use super::component::{finite_magnitude, par_free_faces, row_runs, ComponentFrame, Map};
+use super::convection::{Convection, CrossRows};
 use super::viscous::laplacian_run;
+use std::ops::Range;
 
 /// Time-stepping weights of one step.
 pub struct Coefficients {
@@ -32,33 +33,87 @@ pub struct Inputs<'a, const T: bool> {
     pub force: Option<&'a [f64]>,
 }
 
-/// `rhs = aⁿ + Δt [3/2 Eⁿ − 1/2 Eⁿ⁻¹ − ∇p^{n−½}/ρ + f/ρ] (+ Δt ν/2 Lⁿ)` at the free faces,
-/// zero elsewhere, where `E = −N + νL` with the viscous term explicit, `E = −N` with
-/// Crank–Nicolson (whose `ν/2 Lⁿ` is not extrapolated and whose implicit half is solved
-/// afterwards). `history` holds Eⁿ⁻¹ at the free faces on entry and Eⁿ on return.
-pub fn assemble_rhs<const T: bool>(
-    f: &ComponentFrame,
-    c: &Coefficients,
-    inp: Inputs<T>,
-    history: &mut [f64],
-    rhs: &mut [f64],
-) {
-    let width = inp.width;
-    let m = Map::<T> { width };
-    let mp = Map::<T> { width: inp.p_width };
-    // The viscous weights are zero where a treatment does not take the term (exact: `x + 0·L`
-    // is `x`), so one loop without branches serves every treatment and vectorises.
-    let with_laplacian = c.nu > 0.0 && (c.explicit_viscosity || c.cn_viscosity);
-    let w = Weights {
-        grad: 1.0 / (f.h_normal * c.rho),
-        lap: [1.0 / (f.h_normal * f.h_normal), 1.0 / (f.h_tang * f.h_tang)],
-        nu_explicit: if c.explicit_viscosity { c.nu } else { 0.0 },
-        nu_half_implicit: if c.cn_viscosity { 0.5 * c.nu } else { 0.0 },
-        ab: c.ab,
-        dt: c.dt,
-        rho: c.rho,
-    };
-    par_free_runs_with::<T, _>(rhs, history, width, f, |start, run, hist| {
+/// One component's predictor: `rhs = aⁿ + Δt [3/2 Eⁿ − 1/2 Eⁿ⁻¹ − ∇p^{n−½}/ρ + f/ρ]
+/// (+ Δt ν/2 Lⁿ)` at the free faces, zero elsewhere, where `E = −N + νL` with the viscous term
+/// explicit, `E = −N` with Crank–Nicolson (whose `ν/2 Lⁿ` is not extrapolated and whose
+/// implicit half is solved afterwards). `history` holds Eⁿ⁻¹ at the free faces on entry and
+/// Eⁿ on return. Assembled by blocks of memory rows ([`Self::block`]), so that the upwind
+/// fluxes between rows live in a few cached rows instead of a whole array.
+pub struct Predictor<'a, const T: bool> {
+    f: &'a ComponentFrame<'a>,
+    w: Weights,
+    with_laplacian: bool,
+    inp: Inputs<'a, T>,
+}
+
+impl<'a, const T: bool> Predictor<'a, T> {
+    pub fn new(f: &'a ComponentFrame<'a>, c: &Coefficients, inp: Inputs<'a, T>) -> Self {
+        // The viscous weights are zero where a treatment does not take the term (exact:
+        // `x + 0·L` is `x`), so one loop without branches serves every treatment and
+        // vectorises.
+        let w = Weights {
+            grad: 1.0 / (f.h_normal * c.rho),
+            lap: [1.0 / (f.h_normal * f.h_normal), 1.0 / (f.h_tang * f.h_tang)],
+            nu_explicit: if c.explicit_viscosity { c.nu } else { 0.0 },
+            nu_half_implicit: if c.cn_viscosity { 0.5 * c.nu } else { 0.0 },
+            ab: c.ab,
+            dt: c.dt,
+            rho: c.rho,
+        };
+        Predictor {
+            f,
+            w,
+            with_laplacian: c.nu > 0.0 && (c.explicit_viscosity || c.cn_viscosity),
+            inp,
+        }
+    }
+
+    /// Memory rows `rows` of the right-hand side and the history (`rhs`, `history`: exactly
+    /// those rows). `cross` is scratch for `rows.len() + 1` memory rows: the upwind fluxes
+    /// between rows of the block and of the row before it are computed there first (the
+    /// row before is recomputed by each block: the same values bit for bit).
+    pub fn block(
+        &self,
+        rows: Range<usize>,
+        rhs: &mut [f64],
+        history: &mut [f64],
+        cross: &mut [f64],
+    ) {
+        if rows.is_empty() {
+            return;
+        }
+        let width = self.inp.width;
+        let first = rows.start as isize - 1;
+        if let Some(cv) = self.inp.convection.as_ref().filter(|c| c.uses_cross_rows()) {
+            for r in rows.start.saturating_sub(1)..rows.end {
+                let q = (r as isize - first) as usize;
+                cv.cross_row(r, &mut cross[q * width..(q + 1) * width]);
+            }
+        }
+        let cross = CrossRows::new(cross, first, width);
+        let memory_rows = rhs
+            .chunks_exact_mut(width)
+            .zip(history.chunks_exact_mut(width));
+        for (r, (row, hist)) in rows.zip(memory_rows) {
+            row_runs::<T>(r, width, self.f, |range, free| {
+                if free {
+                    let start = r * width + range.start;
+                    self.run(start, &cross, &mut row[range.clone()], &mut hist[range]);
+                } else {
+                    row[range].fill(0.0);
+                }
+            });
+        }
+    }
+
+    /// One run of free faces starting at flat index `start`, in pieces whose explicit terms
+    /// are evaluated into stack buffers just before they are consumed.
+    #[inline(always)]
+    fn run(&self, start: usize, cross: &CrossRows, run: &mut [f64], hist: &mut [f64]) {
+        let (inp, w) = (&self.inp, &self.w);
+        let width = inp.width;
+        let m = Map::<T> { width };
+        let mp = Map::<T> { width: inp.p_width };
         // The run's first face in the frame, and its index in the pressure's layout (a run
         // is contiguous in both).
         let (row, p0) = (start / width, start % width);
@@ -70,9 +125,9 @@ pub fn assemble_rhs<const T: bool>(
             let n = PIECE.min(run.len() - first);
             let (k, kp) = (start + first, kp0 + first);
             if let Some(cv) = &inp.convection {
-                cv.run(k, &mut conv[..n]);
+                cv.run(cross, k, &mut conv[..n]);
             }
-            if with_laplacian {
+            if self.with_laplacian {
                 laplacian_run(inp.a, k, m.sn(), m.st(), w.lap, &mut lap[..n]);
             }
             let piece = Piece {
@@ -84,18 +139,18 @@ pub fn assemble_rhs<const T: bool>(
             };
             let (out, hist) = (&mut run[first..first + n], &mut hist[first..first + n]);
             match inp.force {
-                Some(q) => piece.assemble(&w, Some(&q[k..k + n]), hist, out),
-                None => piece.assemble(&w, None, hist, out),
+                Some(q) => piece.assemble(w, Some(&q[k..k + n]), hist, out),
+                None => piece.assemble(w, None, hist, out),
             }
         }
-    });
+    }
 }
 
 /// Faces per piece of a run whose explicit terms are evaluated into stack buffers before
 /// they are consumed (a run is a memory row, up to a few thousand faces).
 const PIECE: usize = 128;
 
-/// The constants of [`assemble_rhs`]'s loop.
+/// The constants of [`Predictor`]'s loop.
 struct Weights {
     grad: f64,
     lap: [f64; 2],
