@@ -5,7 +5,8 @@
 //! with eigenvalues `(2 − 2cos(2πk/n))/h²` per axis. The zero mode is dropped (the rhs mean is
 //! removed implicitly) and the solution has zero mean. Real-to-complex FFTs along x
 //! (realfft), complex FFTs along y (rustfft) on a transposed copy so each transform is
-//! contiguous; plans and all scratch are made in [`FftPoisson::new`].
+//! contiguous, the transposes done inside the passes that consume them; plans and all
+//! scratch are made in [`FftPoisson::new`].
 
 use ndarray::parallel::prelude::*;
 use ndarray::{ArrayView2, ArrayViewMut2};
@@ -91,12 +92,32 @@ impl FftPoisson {
 
     /// `x = (−∇²_h)⁻¹ rhs` with zero mean; arrays of shape `(ny + 2, nx + 2)`, ghosts of `rhs`
     /// ignored, ghosts of `x` filled periodically.
-    pub fn solve(&mut self, rhs: ArrayView2<f64>, mut x: ArrayViewMut2<f64>) {
+    pub fn solve(&mut self, rhs: ArrayView2<f64>, x: ArrayViewMut2<f64>) {
+        let nx = self.nx;
+        assert_eq!(rhs.shape(), &[self.ny + 2, nx + 2]);
+        self.solve_rows(
+            |j, out| {
+                let src = rhs.row(j + 1);
+                for (r, v) in out.iter_mut().zip(src.iter().skip(1)) {
+                    *r = *v;
+                }
+            },
+            x,
+        );
+    }
+
+    /// [`Self::solve`] with the right-hand side made row by row: `fill_row(j, out)` writes
+    /// the `nx` interior values of cell row `j` (0-based, without ghosts) into `out`. A
+    /// right-hand side computed from other fields (the projection's divergence) is then
+    /// consumed while in cache, never stored as an array of its own.
+    pub fn solve_rows<F>(&mut self, fill_row: F, mut x: ArrayViewMut2<f64>)
+    where
+        F: Fn(usize, &mut [f64]) + Sync,
+    {
         let (nx, ny, nxc) = (self.nx, self.ny, self.nxc);
-        assert_eq!(rhs.shape(), &[ny + 2, nx + 2]);
         assert_eq!(x.shape(), &[ny + 2, nx + 2]);
-        // Along x: one real transform per row, each row copied in just before (while it is
-        // in cache), chunks of rows in parallel.
+        // Along x: one real transform per row, each row made just before (while it is in
+        // cache), chunks of rows in parallel.
         let (r2c, c2r) = (&self.r2c, &self.c2r);
         let rc = chunk_len(ny);
         self.real
@@ -107,31 +128,38 @@ impl FftPoisson {
             .for_each(|(k, ((re, sp), scr))| {
                 let rows = re.chunks_exact_mut(nx).zip(sp.chunks_exact_mut(nxc));
                 for (l, (a, b)) in rows.enumerate() {
-                    let src = rhs.row(k * rc + l + 1);
-                    for (r, v) in a.iter_mut().zip(src.iter().skip(1)) {
-                        *r = *v;
-                    }
+                    fill_row(k * rc + l, a);
                     r2c.process_with_scratch(a, b, scr)
                         .expect("buffer lengths fixed at construction");
                 }
             });
-        transpose(&self.spec, &mut self.spec_t, ny, nxc);
-        // Along y, divide by the eigenvalues, and back.
+        // Along y, divide by the eigenvalues, and back: each chunk of columns of the half
+        // spectra is gathered into its contiguous columns of `spec_t` (the transpose, done
+        // where the data is consumed: the chunk stays in cache through both transforms).
         let (fwd, inv, ie) = (&self.fwd_y, &self.inv_y, &self.inv_eig);
+        let spec = &self.spec;
         let kc = chunk_len(nxc);
         self.spec_t
             .par_chunks_mut(ny * kc)
             .zip(ie.par_chunks(ny * kc))
             .zip(self.scratch.par_iter_mut())
-            .for_each(|((s, e), scr)| {
+            .enumerate()
+            .for_each(|(c, ((s, e), scr))| {
+                let (k0, cols) = (c * kc, s.len() / ny);
+                for (j, row) in spec.chunks_exact(nxc).enumerate() {
+                    for (dk, v) in row[k0..k0 + cols].iter().enumerate() {
+                        s[dk * ny + j] = *v;
+                    }
+                }
                 fwd.process_with_scratch(s, scr);
                 for (v, w) in s.iter_mut().zip(e) {
                     *v *= *w;
                 }
                 inv.process_with_scratch(s, scr);
             });
-        transpose(&self.spec_t, &mut self.spec, nxc, ny);
-        // Back along x, each row written out with its periodic ghosts while in cache.
+        // Back along x: each row's half spectrum gathered from the columns of `spec_t`, and
+        // the row written out with its periodic ghosts while in cache.
+        let spec_t = &self.spec_t;
         let mut interior = x.slice_mut(ndarray::s![1..=ny, ..]);
         let x_rows = interior
             .axis_chunks_iter_mut(ndarray::Axis(0), rc)
@@ -141,9 +169,14 @@ impl FftPoisson {
             .zip(self.spec.par_chunks_mut(nxc * rc))
             .zip(self.scratch.par_iter_mut())
             .zip(x_rows)
-            .for_each(|(((re, sp), scr), mut xs)| {
+            .enumerate()
+            .for_each(|(c, (((re, sp), scr), mut xs))| {
                 let rows = re.chunks_exact_mut(nx).zip(sp.chunks_exact_mut(nxc));
-                for ((a, b), mut dst) in rows.zip(xs.rows_mut()) {
+                for (l, ((a, b), mut dst)) in rows.zip(xs.rows_mut()).enumerate() {
+                    let j = c * rc + l;
+                    for (k, v) in b.iter_mut().enumerate() {
+                        *v = spec_t[k * ny + j];
+                    }
                     // The spectrum is Hermitian up to round-off; c2r wants these exactly real.
                     b[0].im = 0.0;
                     if nx % 2 == 0 {
@@ -163,22 +196,4 @@ impl FftPoisson {
             x[[ny + 1, c]] = x[[1, c]];
         }
     }
-}
-
-/// `dst (cols × rows) = srcᵀ` for `src` of `rows × cols`, in cache-sized tiles.
-fn transpose(src: &[C], dst: &mut [C], rows: usize, cols: usize) {
-    const T: usize = 32;
-    dst.par_chunks_mut(cols.clamp(1, T) * rows)
-        .enumerate()
-        .for_each(|(b, d)| {
-            let c0 = b * cols.clamp(1, T);
-            let nc = d.len() / rows;
-            for r0 in (0..rows).step_by(T) {
-                for r in r0..(r0 + T).min(rows) {
-                    for dc in 0..nc {
-                        d[dc * rows + r] = src[r * cols + c0 + dc];
-                    }
-                }
-            }
-        });
 }

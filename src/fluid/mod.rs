@@ -476,8 +476,18 @@ impl FluidSolver {
                 *d = a - b;
             }
         }
-        projection::divergence_scaled(grid, &self.star.u, &self.star.v, -rho / dt, &mut self.rhs_p);
-        projection::add_dirichlet_data(grid, &self.bc, as_slices(&self.phi_b), &mut self.rhs_p);
+        // The FFT solve (a fully periodic box: no Dirichlet data) takes the divergence row by
+        // row as it transforms; multigrid needs the whole right-hand side first.
+        if self.fft.is_none() {
+            projection::divergence_scaled(
+                grid,
+                &self.star.u,
+                &self.star.v,
+                -rho / dt,
+                &mut self.rhs_p,
+            );
+            projection::add_dirichlet_data(grid, &self.bc, as_slices(&self.phi_b), &mut self.rhs_p);
+        }
         // |u*| scales the two stopping tests; without either (the FFT solve, no Helmholtz
         // solve) the pass is skipped.
         let needs_umax = self.fft.is_none()
@@ -497,7 +507,11 @@ impl FluidSolver {
         stats.helmholtz_converged = stats.helmholtz_residual.iter().all(|r| *r <= scale);
         self.timer.lap(Phase::Projection);
         if let Some(fft) = self.fft.as_mut() {
-            fft.solve(self.rhs_p.view(), self.phi.view_mut());
+            let (u, v) = (&self.star.u, &self.star.v);
+            fft.solve_rows(
+                |j, out| projection::divergence_row(grid, u, v, -rho / dt, j + 1, out),
+                self.phi.view_mut(),
+            );
             stats.pressure_converged = true;
         } else {
             self.mg_p.set_params(mg_params(&self.solver, abs_tol));

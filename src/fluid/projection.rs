@@ -8,7 +8,7 @@ use ndarray::{Array2, ArrayViewMut2, Axis};
 
 /// `out[c] = (u_e − u_w)/hx + (v_n − v_s)/hy` at every cell (ghosts left zero).
 pub fn divergence(grid: &Grid, u: &Array2<f64>, v: &Array2<f64>, out: &mut Array2<f64>) {
-    divergence_rows(grid, u, v, out, |d| d);
+    divergence_rows(grid, u, v, out, 1.0);
 }
 
 /// `out[c] = scale · (∇·u)[c]` (ghosts zero): the Poisson right-hand side in one pass.
@@ -19,7 +19,7 @@ pub fn divergence_scaled(
     scale: f64,
     out: &mut Array2<f64>,
 ) {
-    divergence_rows(grid, u, v, out, |d| scale * d);
+    divergence_rows(grid, u, v, out, scale);
 }
 
 fn divergence_rows(
@@ -27,10 +27,9 @@ fn divergence_rows(
     u: &Array2<f64>,
     v: &Array2<f64>,
     out: &mut Array2<f64>,
-    map: impl Fn(f64) -> f64 + Sync,
+    scale: f64,
 ) {
     let (nx, ny) = (grid.nx, grid.ny);
-    let (ihx, ihy) = (1.0 / grid.hx, 1.0 / grid.hy);
     out.axis_iter_mut(Axis(0))
         .into_par_iter()
         .enumerate()
@@ -41,21 +40,38 @@ fn divergence_rows(
                 row.fill(0.0);
                 return;
             }
-            let ur = u.row(jj).to_slice().expect("standard layout");
-            let vs = v.row(jj).to_slice().expect("standard layout");
-            let vn = v.row(jj + 1).to_slice().expect("standard layout");
             row[0] = 0.0;
             row[nx + 1] = 0.0;
-            for ((((x, ue), uw), vn), vs) in row[1..=nx]
-                .iter_mut()
-                .zip(&ur[2..=nx + 1])
-                .zip(&ur[1..=nx])
-                .zip(&vn[1..=nx])
-                .zip(&vs[1..=nx])
-            {
-                *x = map((ue - uw) * ihx + (vn - vs) * ihy);
-            }
+            divergence_row(grid, u, v, scale, jj, &mut row[1..=nx]);
         });
+}
+
+/// `out[i] = scale · (∇·u)` at the `nx` cells of memory row `jj` (1..=ny): one row of
+/// [`divergence_scaled`], for a consumer that takes its right-hand side row by row (the FFT
+/// solve). A scale of 1 is exact, so [`divergence`] is the same loop.
+#[inline]
+pub fn divergence_row(
+    grid: &Grid,
+    u: &Array2<f64>,
+    v: &Array2<f64>,
+    scale: f64,
+    jj: usize,
+    out: &mut [f64],
+) {
+    let nx = grid.nx;
+    let (ihx, ihy) = (1.0 / grid.hx, 1.0 / grid.hy);
+    let ur = u.row(jj).to_slice().expect("standard layout");
+    let vs = v.row(jj).to_slice().expect("standard layout");
+    let vn = v.row(jj + 1).to_slice().expect("standard layout");
+    for ((((x, ue), uw), vn), vs) in out[..nx]
+        .iter_mut()
+        .zip(&ur[2..=nx + 1])
+        .zip(&ur[1..=nx])
+        .zip(&vn[1..=nx])
+        .zip(&vs[1..=nx])
+    {
+        *x = scale * ((ue - uw) * ihx + (vn - vs) * ihy);
+    }
 }
 
 /// Largest |∇·u| over the cells.
