@@ -260,18 +260,18 @@ impl IbSystem {
         let kernel = self.kernel.kernel();
         for (i, s) in self.structures.iter_mut().enumerate() {
             s.refresh_at_now();
-            self.transfer.interpolate(
-                kernel,
-                fluid.vel.u.view(),
-                fluid.vel.v.view(),
-                coupling_points(&s.tethered, &s.at_now, &s.curve.x),
-                &mut s.u_now,
-            );
+            // The stencils at Xⁿ first (the slot is rewritten at X^{n+½} below): gathering from
+            // stored stencils lets the interpolation prefetch the rows of the points ahead.
+            let at_now = coupling_points(&s.tethered, &s.at_now, &s.curve.x);
+            self.transfer.stencils_into(kernel, at_now, &mut s.stencils);
+            let (u, v) = (fluid.vel.u.view(), fluid.vel.v.view());
+            self.transfer
+                .interpolate_with(kernel, &s.stencils, u, v, &mut s.u_now);
             self.timer.lap(Phase::Interpolation);
             s.half_step_forces(dt);
             let at_half = coupling_points(&s.tethered, &s.at_half, &s.x_half);
             self.transfer
-                .stencils_into(kernel, at_half, &mut s.half_stencils);
+                .stencils_into(kernel, at_half, &mut s.stencils);
             if let Some(w) = self.stiff.get_mut(i) {
                 let (p, x, u) = (s.penalty.as_ref(), &s.x_half, &s.xdot);
                 w.correct_forces(&s.curve, p, x, u, &mut s.force, dt)?;
@@ -410,7 +410,7 @@ impl IbSystem {
         for s in &self.structures {
             self.transfer.spread_with_stencils(
                 kernel,
-                &s.half_stencils,
+                &s.stencils,
                 &s.force,
                 &s.curve.ds,
                 self.force.u.view_mut(),
@@ -574,6 +574,6 @@ fn interpolate_at_half(
             HalfSlot::Old => &mut s.u_mid_old,
             HalfSlot::New => &mut s.u_mid_new,
         };
-        transfer.interpolate_with(kernel, &s.half_stencils, vel.u.view(), vel.v.view(), out);
+        transfer.interpolate_with(kernel, &s.stencils, vel.u.view(), vel.v.view(), out);
     }
 }

@@ -30,8 +30,9 @@ pub struct Structure {
     pub(super) tethered: Vec<usize>,
     pub(super) at_now: Vec<[f64; 2]>,
     pub(super) at_half: Vec<[f64; 2]>,
-    /// The transfer stencils at X^{n+½}: the step interpolates twice and spreads once there.
-    pub(super) half_stencils: Vec<[Stencil; 2]>,
+    /// The transfer stencils: at Xⁿ for the step's first interpolation, then at X^{n+½},
+    /// where the step interpolates twice and spreads once.
+    pub(super) stencils: Vec<[Stencil; 2]>,
 }
 
 impl Structure {
@@ -72,7 +73,7 @@ impl Structure {
             tethered,
             at_now: at.clone(),
             at_half: at,
-            half_stencils: Vec::with_capacity(n),
+            stencils: Vec::with_capacity(n),
         }
     }
 

@@ -166,6 +166,41 @@ fn gather_n(st: &Stencil, f: &ArrayView2<f64>, w: usize) -> f64 {
     acc
 }
 
+/// How many points ahead interpolation and spreading prefetch a stencil's rows. A wall's
+/// points step along the grid, each new stencil reaching rows the last ones did not, which
+/// are far apart in memory and out of cache after the fluid's passes: before this, the first
+/// load of each point's rows took ≈ 2/3 of the interpolation (docs/benchmarks.md, fourteenth
+/// session).
+const PREFETCH_AHEAD: usize = 16;
+
+/// Asks the cache for the rows of stencil `st` in the field at `base` (row stride `rs`,
+/// column stride `cs`, support `w`): the first and last column of each row, so a row that
+/// straddles two cache lines is fetched whole. A hint only: it changes no value.
+#[inline(always)]
+fn prefetch_stencil(st: &Stencil, base: *const f64, rs: isize, cs: isize, w: usize) {
+    #[cfg(target_arch = "x86_64")]
+    for a in 0..w {
+        let row = st.rows[a] as isize * rs;
+        for col in [st.cols[0], st.cols[w - 1]] {
+            let at = base.wrapping_offset(row + col as isize * cs);
+            // SAFETY: a prefetch never faults nor reads into the program; any address is sound.
+            unsafe {
+                std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+                    at as *const i8,
+                )
+            };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (st, base, rs, cs, w);
+}
+
+/// [`prefetch_stencil`] on an array view.
+#[inline(always)]
+fn prefetch_in(st: &Stencil, f: &ArrayView2<f64>, w: usize) {
+    prefetch_stencil(st, f.as_ptr(), f.strides()[0], f.strides()[1], w);
+}
+
 /// The stencil of a point for a component on its axes `(ax, ay)`, kernel support `w`,
 /// written in place (a `Stencil` is 148 bytes: returning pairs of them by value showed up as
 /// `memmove` in the profile). Only the first `w` entries of each array are written and read.
@@ -350,8 +385,15 @@ impl TransferGrid {
         stencils
             .par_iter()
             .zip(out.par_iter_mut())
+            .enumerate()
             .with_min_len(64)
-            .for_each(|([su, sv], o)| *o = [gather(su, &u, w), gather(sv, &v, w)]);
+            .for_each(|(k, ([su, sv], o))| {
+                if let Some([au, av]) = stencils.get(k + PREFETCH_AHEAD) {
+                    prefetch_in(au, &u, w);
+                    prefetch_in(av, &v, w);
+                }
+                *o = [gather(su, &u, w), gather(sv, &v, w)];
+            });
     }
 }
 

@@ -210,7 +210,12 @@ impl TransferGrid {
             }
         };
         if strategy == SpreadStrategy::Serial || n_strips < 2 {
-            (0..n).for_each(add_point);
+            for k in 0..n {
+                if let Some(ahead) = stencils.get(k + super::PREFETCH_AHEAD) {
+                    super::prefetch_stencil(&ahead[comp], raw.ptr, raw.rs, raw.cs, w);
+                }
+                add_point(k);
+            }
             return;
         }
         // Counting sort of the points by strip. A point with key `q` (lowest canonical row it
