@@ -197,3 +197,62 @@ impl FftPoisson {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::FftPoisson;
+    use ndarray::Array2;
+
+    /// `−∇²_h x` at the interior cells, from `x`'s periodic ghosts.
+    fn minus_laplacian(x: &Array2<f64>, hx: f64, hy: f64) -> Array2<f64> {
+        let (ny, nx) = (x.nrows() - 2, x.ncols() - 2);
+        Array2::from_shape_fn((ny, nx), |(j, i)| {
+            let (jj, ii) = (j + 1, i + 1);
+            let c = x[[jj, ii]];
+            -((x[[jj, ii - 1]] - 2.0 * c + x[[jj, ii + 1]]) / (hx * hx)
+                + (x[[jj - 1, ii]] - 2.0 * c + x[[jj + 1, ii]]) / (hy * hy))
+        })
+    }
+
+    /// The solve inverts the 5-point operator exactly (to round-off) on grids whose sizes
+    /// exercise the transforms' chunking: odd and even `nx` (with and without a Nyquist
+    /// column), row and column counts that the chunks do not divide, and a right-hand side
+    /// made row by row gives the same solution bit for bit.
+    #[test]
+    fn inverts_the_five_point_laplacian_on_uneven_grids() {
+        for (nx, ny) in [(7, 33), (30, 17), (64, 48), (5, 3)] {
+            let (hx, hy) = (1.0 / nx as f64, 0.7 / ny as f64);
+            let mut rhs = Array2::<f64>::zeros((ny + 2, nx + 2));
+            for j in 1..=ny {
+                for i in 1..=nx {
+                    let (x, y) = (i as f64 * 0.37, j as f64 * 0.53);
+                    rhs[[j, i]] = (x * 1.3 + y).sin() + 0.5 * (3.0 * y - x).cos();
+                }
+            }
+            let mean = rhs.sum() / (nx * ny) as f64;
+            let mut fft = FftPoisson::new(nx, ny, hx, hy);
+            let mut x = Array2::<f64>::zeros((ny + 2, nx + 2));
+            fft.solve(rhs.view(), x.view_mut());
+            let lap = minus_laplacian(&x, hx, hy);
+            let scale = rhs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for j in 0..ny {
+                for i in 0..nx {
+                    let err = (lap[[j, i]] - (rhs[[j + 1, i + 1]] - mean)).abs();
+                    assert!(err < 1e-10 * scale, "{nx}×{ny} at ({i}, {j}): {err:e}");
+                }
+            }
+            let interior_mean = x.slice(ndarray::s![1..=ny, 1..=nx]).sum() / (nx * ny) as f64;
+            assert!(interior_mean.abs() < 1e-12 * x.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+            let mut by_rows = Array2::<f64>::zeros((ny + 2, nx + 2));
+            fft.solve_rows(
+                |j, out| {
+                    for (i, o) in out.iter_mut().enumerate() {
+                        *o = rhs[[j + 1, i + 1]];
+                    }
+                },
+                by_rows.view_mut(),
+            );
+            assert_eq!(by_rows, x, "{nx}×{ny}: solve_rows differs from solve");
+        }
+    }
+}
