@@ -42,12 +42,23 @@ impl RowBlocks {
     /// `rows[1] ≥ rows[0]` rows of `widths[1]`; `needs_scratch`: whether the kernel uses the
     /// per-block scratch (the upwind convection's fluxes between rows).
     pub fn new(widths: [usize; 2], rows: [usize; 2], needs_scratch: bool) -> Self {
-        assert!(
-            rows[1] >= rows[0],
-            "v has at least as many memory rows as u"
-        );
         let row_bytes = ARRAYS_PER_ROW * 8 * widths[0].max(widths[1]);
-        let rows_per_block = (BLOCK_BYTES / row_bytes).clamp(4, 64).min(rows[0].max(1));
+        let rows_per_block = (BLOCK_BYTES / row_bytes).clamp(4, 64);
+        Self::with_rows_per_block(widths, rows, needs_scratch, rows_per_block)
+    }
+
+    fn with_rows_per_block(
+        widths: [usize; 2],
+        rows: [usize; 2],
+        needs_scratch: bool,
+        rows_per_block: usize,
+    ) -> Self {
+        // v's extra row comes as a block of its own, in the first block's scratch.
+        assert!(
+            rows[1] >= rows[0] && rows[1] - rows[0] <= 1,
+            "v has as many memory rows as u or one more"
+        );
+        let rows_per_block = rows_per_block.clamp(1, rows[0].max(1));
         let blocks = rows[0].div_ceil(rows_per_block).max(1);
         let scratch_per_block = if needs_scratch {
             widths.map(|w| (rows_per_block + 1) * w)
@@ -124,6 +135,53 @@ impl RowBlocks {
                     scratch: scratch_v,
                 },
             );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RowBlocks;
+    use std::sync::Mutex;
+
+    /// Every memory row of both components is handed out exactly once, with its own slice of
+    /// each array and scratch for one row more, whatever the block size (including blocks
+    /// that do not divide the rows, one block, and one row per block).
+    #[test]
+    fn every_row_is_visited_once_with_its_own_slices() {
+        let (wu, wv) = (7, 6);
+        for (rows_u, per_block) in [(10, 3), (10, 5), (10, 64), (9, 1), (1, 4)] {
+            let rows = [rows_u, rows_u + 1];
+            let mut blocks = RowBlocks::with_rows_per_block([wu, wv], rows, true, per_block);
+            let mut u = [vec![0.0; rows[0] * wu], vec![0.0; rows[0] * wu]];
+            let mut v = [vec![0.0; rows[1] * wv], vec![0.0; rows[1] * wv]];
+            let seen = Mutex::new(Vec::new());
+            let [uo, us] = &mut u;
+            let [vo, vs] = &mut v;
+            blocks.for_each([uo, us], [vo, vs], |bu, bv| {
+                for (b, w, name) in [(bu, wu, 'u'), (bv, wv, 'v')] {
+                    assert_eq!(b.out.len(), b.rows.len() * w);
+                    assert_eq!(b.side.len(), b.rows.len() * w);
+                    assert!(b.rows.is_empty() || b.scratch.len() >= (b.rows.len() + 1) * w);
+                    for (q, r) in b.rows.clone().enumerate() {
+                        b.out[q * w..(q + 1) * w].fill(r as f64);
+                        b.side[q * w..(q + 1) * w].fill(-(r as f64));
+                        seen.lock().unwrap().push((name, r));
+                    }
+                }
+            });
+            let mut seen = seen.into_inner().unwrap();
+            seen.sort();
+            let want: Vec<_> = (0..rows[0])
+                .map(|r| ('u', r))
+                .chain((0..rows[1]).map(|r| ('v', r)))
+                .collect();
+            assert_eq!(seen, want, "{rows_u} rows, {per_block} per block");
+            for (arrays, w) in [(&u, wu), (&v, wv)] {
+                for (k, (o, s)) in arrays[0].iter().zip(&arrays[1]).enumerate() {
+                    assert_eq!((*o, *s), ((k / w) as f64, -((k / w) as f64)));
+                }
+            }
         }
     }
 }
