@@ -145,6 +145,22 @@ pub fn finite_magnitude(x: f64) -> f64 {
     }
 }
 
+/// The largest [`finite_magnitude`] of `values`, with four independent maxima so that the
+/// loop vectorises: no magnitude is NaN, so the maximum is exact in any order.
+#[inline(always)]
+pub fn max_finite_magnitude(values: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let mut chunks = values.chunks_exact(4);
+    for c in &mut chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            let m = finite_magnitude(*x);
+            *a = if m > *a { m } else { *a };
+        }
+    }
+    let tail = chunks.remainder().iter().map(|x| finite_magnitude(*x));
+    tail.chain(acc).fold(0.0, f64::max)
+}
+
 /// The largest [`finite_magnitude`] over the stored values that are not free faces (ghosts
 /// and prescribed faces, all within two columns of the normal ends and the two ghost rows):
 /// with the free faces' maximum from the pass that wrote them, the maximum over the whole
@@ -318,16 +334,17 @@ where
         .reduce(|| 0.0, f64::max)
 }
 
-/// Like [`par_free_faces`] (with `ZERO`), for kernels written over contiguous runs of free
-/// faces: `kernel(start, run)` fills `run`, the stored values at flat indices
+/// Like [`par_free_faces`], for kernels written over contiguous runs of free faces:
+/// `kernel(start, run)` fills `run`, the stored values at flat indices
 /// `start..start + run.len()` of one memory row, and returns a magnitude whose maximum is
-/// returned. A loop over a run has no per-face tests and no closure call per face, so it
-/// vectorises; the faces and the arithmetic are those of [`par_free_faces`].
+/// returned; with `ZERO` every other stored value is set to zero, otherwise left alone. A loop
+/// over a run has no per-face tests and no closure call per face, so it vectorises; the faces
+/// and the arithmetic are those of [`par_free_faces`].
 ///
 /// In the transposed orientation the two edge memory rows (faces 0 and n of a non-periodic
 /// normal axis) may mix free and prescribed faces (outlet segments): they are visited one
 /// face at a time.
-pub fn par_free_runs<const T: bool, K>(
+pub fn par_free_runs<const T: bool, const ZERO: bool, K>(
     out: &mut [f64],
     width: usize,
     f: &ComponentFrame,
@@ -346,7 +363,9 @@ where
                 if free {
                     m = m.max(kernel(r * width + range.start, &mut row[range]));
                 } else {
-                    row[range].fill(0.0);
+                    if ZERO {
+                        row[range].fill(0.0);
+                    }
                 }
             });
             m

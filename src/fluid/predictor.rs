@@ -3,7 +3,9 @@
 //! evaluated where they are used and never stored, and their Adams–Bashforth history is one
 //! array per component, read and rewritten in place.
 
-use super::component::{finite_magnitude, par_free_faces, row_runs, ComponentFrame, Map};
+use super::component::{
+    max_finite_magnitude, par_free_faces, par_free_runs, row_runs, ComponentFrame, Map,
+};
 use super::convection::{Convection, CrossRows};
 use super::viscous::laplacian_run;
 use std::ops::Range;
@@ -217,9 +219,15 @@ pub fn subtract_gradient<const T: bool>(
 ) -> f64 {
     let mp = Map::<T> { width: p_width };
     let spn = mp.sn();
-    par_free_faces::<T, false, _>(a, width, f, |jj, ii, x| {
-        let k = mp.at(jj, ii);
-        let v = x - c * (phi[k] - phi[k - spn]);
-        (v, finite_magnitude(v))
+    par_free_runs::<T, false, _>(a, width, f, |start, run| {
+        // A run is contiguous in the pressure's layout too (see `Predictor::run`).
+        let (row, p0) = (start / width, start % width);
+        let (jj, ii) = if T { (p0, row) } else { (row, p0) };
+        let (k, n) = (mp.at(jj, ii), run.len());
+        let (hi, lo) = (&phi[k..k + n], &phi[k - spn..k - spn + n]);
+        for ((x, h), l) in run.iter_mut().zip(hi).zip(lo) {
+            *x -= c * (h - l);
+        }
+        max_finite_magnitude(run)
     })
 }

@@ -86,7 +86,7 @@ pub fn helmholtz_jacobi<const T: bool>(
     let ct = c / (f.h_tang * f.h_tang);
     let m = Map::<T> { width };
     let (sn, st) = (m.sn(), m.st());
-    par_free_runs::<T, _>(next, width, f, |start, run| {
+    par_free_runs::<T, true, _>(next, width, f, |start, run| {
         let n = run.len();
         let [x, lo_n, hi_n, lo_t, hi_t] = five_point(a, start, n, sn, st);
         let b = &rhs[start..start + n];
