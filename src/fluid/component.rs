@@ -362,10 +362,8 @@ where
             row_runs::<T>(r, width, f, |range, free| {
                 if free {
                     m = m.max(kernel(r * width + range.start, &mut row[range]));
-                } else {
-                    if ZERO {
-                        row[range].fill(0.0);
-                    }
+                } else if ZERO {
+                    row[range].fill(0.0);
                 }
             });
             m

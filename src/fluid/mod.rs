@@ -90,6 +90,7 @@ pub struct FluidSolver {
     blocks: RowBlocks,
     /// Boundary data at n + 1 with the slip-corrected tangential velocities.
     bc_star: BoundaryConditions,
+    /// The pressure increment's right-hand side for multigrid (empty with the FFT solve).
     rhs_p: Array2<f64>,
     mg_p: Multigrid,
     fft: Option<FftPoisson>,
@@ -135,7 +136,12 @@ impl FluidSolver {
         let mut solver_state = FluidSolver {
             p: grid.cell_array(),
             phi: grid.cell_array(),
-            rhs_p: grid.cell_array(),
+            // The FFT solve takes its right-hand side row by row (`project`).
+            rhs_p: if fft.is_some() {
+                Array2::zeros((0, 0))
+            } else {
+                grid.cell_array()
+            },
             vel: zeros.clone(),
             history: zeros.clone(),
             has_history: false,
