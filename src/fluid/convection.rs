@@ -9,6 +9,7 @@
 //!   the far upwind value lies beyond the ghost layer. Dissipative where the solution is rough.
 
 use super::component::{row_runs, ComponentFrame, Map};
+use super::limiter::interior_fluxes;
 use crate::grid::SideBc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -81,10 +82,10 @@ impl<'a, const T: bool> Convection<'a, T> {
     /// run cut in pieces gives the same values bit for bit: the interface at a cut is
     /// recomputed from the same data.
     #[inline(always)]
-    pub fn run(&self, cross: &CrossRows, start: usize, out: &mut [f64]) {
+    pub fn run(&self, cross: &CrossRows, start: usize, out: &mut [f64], s: &mut InterfaceScratch) {
         match self.scheme {
             ConvectionScheme::Centered => self.fluxes.centered_run(start, out),
-            ConvectionScheme::Upwind => self.fluxes.upwind_run(cross, start, out),
+            ConvectionScheme::Upwind => self.fluxes.upwind_run(cross, start, out, s),
         }
     }
 
@@ -127,28 +128,25 @@ impl<'a, const T: bool> Convection<'a, T> {
 }
 
 /// Faces per piece of a run in [`Convection::run`]'s upwind form, whose interfaces are
-/// computed into stack buffers first.
+/// computed into an [`InterfaceScratch`] first.
 const PIECE: usize = 128;
 
-/// `out[q] = vel·limited(qm, q0, q1, q2, vel)` with `vel = ½(t_lo + t_hi)`, for interfaces
-/// whose far values all exist (`q = [qm, q0, q1, q2]`, `t = [t_lo, t_hi]`, slices at least as
-/// long as `out`): [`limited`] written with selects instead of branches, so that the loop
-/// vectorises; the same values bit for bit, NaN included.
-#[inline(always)]
-fn interior_fluxes(t: [&[f64]; 2], q: [&[f64]; 4], out: &mut [f64]) {
-    let n = out.len();
-    let (t_lo, t_hi) = (&t[0][..n], &t[1][..n]);
-    let (qm, q0, q1, q2) = (&q[0][..n], &q[1][..n], &q[2][..n], &q[3][..n]);
-    for i in 0..n {
-        let vel = 0.5 * (t_lo[i] + t_hi[i]);
-        let forward = vel >= 0.0;
-        let up = if forward { q0[i] } else { q1[i] };
-        let down = if forward { q1[i] } else { q0[i] };
-        let far = if forward { qm[i] } else { q2[i] };
-        let (back, jump) = (up - far, down - up);
-        let product = back * jump;
-        let sloped = up + product / (back + jump);
-        out[i] = vel * if product <= 0.0 { up } else { sloped };
+/// The upwind form's interfaces of one piece of a run, made once by the caller for many
+/// pieces: zeroing 2 KiB of stack for every piece of 128 faces cost ≈ 5 % of the step
+/// (`memset` in the profile, docs/benchmarks.md, fifteenth session).
+pub struct InterfaceScratch {
+    /// `along[q]`: the interface before face q of the piece along the memory row (q = 0..=n).
+    along: [f64; PIECE + 1],
+    /// `across[q]`: the interface before face q across memory rows.
+    across: [f64; PIECE],
+}
+
+impl InterfaceScratch {
+    pub fn new() -> Self {
+        InterfaceScratch {
+            along: [0.0; PIECE + 1],
+            across: [0.0; PIECE],
+        }
     }
 }
 
@@ -267,15 +265,27 @@ impl<const T: bool> Fluxes<'_, T> {
     /// in the next (outlet segments): its interfaces with the previous memory row are
     /// computed here, not looked up.
     #[inline(always)]
-    fn upwind_run(&self, cross: &CrossRows, start: usize, out: &mut [f64]) {
+    fn upwind_run(
+        &self,
+        cross: &CrossRows,
+        start: usize,
+        out: &mut [f64],
+        s: &mut InterfaceScratch,
+    ) {
         for first in (0..out.len()).step_by(PIECE) {
             let n = PIECE.min(out.len() - first);
-            self.upwind_piece(cross, start + first, &mut out[first..first + n]);
+            self.upwind_piece(cross, start + first, &mut out[first..first + n], s);
         }
     }
 
     #[inline(always)]
-    fn upwind_piece(&self, cross: &CrossRows, start: usize, out: &mut [f64]) {
+    fn upwind_piece(
+        &self,
+        cross: &CrossRows,
+        start: usize,
+        out: &mut [f64],
+        s: &mut InterfaceScratch,
+    ) {
         let f = self.f;
         let n = out.len();
         let (sn, st) = (self.ma.sn(), self.ma.st());
@@ -283,12 +293,9 @@ impl<const T: bool> Fluxes<'_, T> {
         let (ihn, iht) = (1.0 / f.h_normal, 1.0 / f.h_tang);
         let edge = |ii: usize| !f.periodic_normal && (ii == 1 || ii == f.n_normal + 1);
         let (r, p0) = (start / width, start % width);
-        // `along[q]`: the interface before face q of the piece (q = 0..=n), at position
-        // m = p0 − 1 + q along the memory row; `across[q]`: the one before it across rows.
-        let mut along = [0.0f64; PIECE + 1];
-        let mut across = [0.0f64; PIECE];
-        let along = &mut along[..n + 1];
-        let across = &mut across[..n];
+        // `along[q]` is at position m = p0 − 1 + q along the memory row.
+        let along = &mut s.along[..n + 1];
+        let across = &mut s.across[..n];
         let interior = |m: usize| {
             if !T {
                 self.right_is_interior(m)

@@ -11,6 +11,7 @@ pub mod bench;
 mod component;
 mod convection;
 mod helmholtz;
+mod limiter;
 mod outlets;
 mod params;
 mod predictor;

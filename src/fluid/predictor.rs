@@ -6,7 +6,7 @@
 use super::component::{
     max_finite_magnitude, par_free_faces, par_free_runs, row_runs, ComponentFrame, Map,
 };
-use super::convection::{Convection, CrossRows};
+use super::convection::{Convection, CrossRows, InterfaceScratch};
 use super::viscous::laplacian_run;
 use std::ops::Range;
 
@@ -93,6 +93,7 @@ impl<'a, const T: bool> Predictor<'a, T> {
             }
         }
         let cross = CrossRows::new(cross, first, width);
+        let mut scratch = Scratch::new();
         let memory_rows = rhs
             .chunks_exact_mut(width)
             .zip(history.chunks_exact_mut(width));
@@ -100,7 +101,8 @@ impl<'a, const T: bool> Predictor<'a, T> {
             row_runs::<T>(r, width, self.f, |range, free| {
                 if free {
                     let start = r * width + range.start;
-                    self.run(start, &cross, &mut row[range.clone()], &mut hist[range]);
+                    let (row, hist) = (&mut row[range.clone()], &mut hist[range]);
+                    self.run(start, &cross, row, hist, &mut scratch);
                 } else {
                     row[range].fill(0.0);
                 }
@@ -109,9 +111,16 @@ impl<'a, const T: bool> Predictor<'a, T> {
     }
 
     /// One run of free faces starting at flat index `start`, in pieces whose explicit terms
-    /// are evaluated into stack buffers just before they are consumed.
+    /// are evaluated into `s` just before they are consumed.
     #[inline(always)]
-    fn run(&self, start: usize, cross: &CrossRows, run: &mut [f64], hist: &mut [f64]) {
+    fn run(
+        &self,
+        start: usize,
+        cross: &CrossRows,
+        run: &mut [f64],
+        hist: &mut [f64],
+        s: &mut Scratch,
+    ) {
         let (inp, w) = (&self.inp, &self.w);
         let width = inp.width;
         let m = Map::<T> { width };
@@ -121,13 +130,16 @@ impl<'a, const T: bool> Predictor<'a, T> {
         let (row, p0) = (start / width, start % width);
         let (jj, ii) = if T { (p0, row) } else { (row, p0) };
         let kp0 = mp.at(jj, ii);
-        let mut conv = [0.0f64; PIECE];
-        let mut lap = [0.0f64; PIECE];
+        let Scratch {
+            conv,
+            lap,
+            interfaces,
+        } = s;
         for first in (0..run.len()).step_by(PIECE) {
             let n = PIECE.min(run.len() - first);
             let (k, kp) = (start + first, kp0 + first);
             if let Some(cv) = &inp.convection {
-                cv.run(cross, k, &mut conv[..n]);
+                cv.run(cross, k, &mut conv[..n], interfaces);
             }
             if self.with_laplacian {
                 laplacian_run(inp.a, k, m.sn(), m.st(), w.lap, &mut lap[..n]);
@@ -148,9 +160,27 @@ impl<'a, const T: bool> Predictor<'a, T> {
     }
 }
 
-/// Faces per piece of a run whose explicit terms are evaluated into stack buffers before
+/// Faces per piece of a run whose explicit terms are evaluated into a [`Scratch`] before
 /// they are consumed (a run is a memory row, up to a few thousand faces).
 const PIECE: usize = 128;
+
+/// One block's buffers for the explicit terms of a piece, made (and zeroed) once per block,
+/// not per piece or run.
+struct Scratch {
+    conv: [f64; PIECE],
+    lap: [f64; PIECE],
+    interfaces: InterfaceScratch,
+}
+
+impl Scratch {
+    fn new() -> Self {
+        Scratch {
+            conv: [0.0; PIECE],
+            lap: [0.0; PIECE],
+            interfaces: InterfaceScratch::new(),
+        }
+    }
+}
 
 /// The constants of [`Predictor`]'s loop.
 struct Weights {
