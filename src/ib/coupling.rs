@@ -402,8 +402,9 @@ impl IbSystem {
                 self.force.v.assign(&e.v);
             }
             None => {
-                self.force.u.fill(0.0);
-                self.force.v.fill(0.0);
+                // Two full arrays each step: on both threads (`fill` is one).
+                self.force.u.par_map_inplace(|x| *x = 0.0);
+                self.force.v.par_map_inplace(|x| *x = 0.0);
             }
         }
         let kernel = self.kernel.kernel();
