@@ -331,15 +331,23 @@ impl<const T: bool> Fluxes<'_, T> {
         // first (its interface is a side's) or the face an edge column (computed).
         let back = if T { sn } else { st };
         across.copy_from_slice(cross.slice(start - back, n));
-        for (q, x) in across.iter_mut().enumerate() {
-            let k = start + q;
-            if !T {
-                let (jj, ii) = (r, p0 + q);
-                if jj == 1 || edge(ii) {
-                    *x = self.upwind_above(jj - 1, ii, k - st);
+        if T {
+            // The memory row is a normal column of v: first or edge for the whole run.
+            if r == 1 || edge(r - 1) {
+                for (q, x) in across.iter_mut().enumerate() {
+                    *x = self.upwind_right(r - 1, start + q - sn);
                 }
-            } else if r == 1 || edge(r - 1) {
-                *x = self.upwind_right(r - 1, k - sn);
+            }
+        } else if r == 1 {
+            for (q, x) in across.iter_mut().enumerate() {
+                *x = self.upwind_above(0, p0 + q, start + q - st);
+            }
+        } else {
+            // Only the (at most two) edge columns of the run, not a test per face.
+            for ii in [1, f.n_normal + 1].into_iter().filter(|&ii| edge(ii)) {
+                if let Some(q) = ii.checked_sub(p0).filter(|&q| q < n) {
+                    across[q] = self.upwind_above(r - 1, ii, start + q - st);
+                }
             }
         }
         let here = cross.slice(start, n);
