@@ -84,8 +84,8 @@ pub struct FluidSolver {
     // Scratch.
     star: StaggeredVelocity,
     rhs: StaggeredVelocity,
+    /// The Crank–Nicolson Helmholtz solve's scratch (empty until a step needs the solve).
     res: StaggeredVelocity,
-    /// The Helmholtz solve's scratch.
     corr: StaggeredVelocity,
     /// The predictor's blocks of memory rows, with their scratch.
     blocks: RowBlocks,
@@ -148,8 +148,9 @@ impl FluidSolver {
             has_history: false,
             star: zeros.clone(),
             rhs: zeros.clone(),
-            res: zeros.clone(),
-            corr: zeros,
+            // Only the Crank–Nicolson solve uses them: made with its solvers.
+            res: StaggeredVelocity::empty(),
+            corr: StaggeredVelocity::empty(),
             blocks,
             bc_star: bc.clone(),
             p_new: p_boundary.clone(),
@@ -262,6 +263,10 @@ impl FluidSolver {
         };
         self.mg_uv = Some([build(&fu)?, build(&fv)?]);
         self.helmholtz_dt = dt;
+        if self.corr.u.is_empty() {
+            self.res = StaggeredVelocity::zeros(&self.grid);
+            self.corr = StaggeredVelocity::zeros(&self.grid);
+        }
         Ok(())
     }
 

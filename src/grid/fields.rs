@@ -36,6 +36,14 @@ impl StaggeredVelocity {
         }
     }
 
+    /// No values: scratch that a scene may never need, allocated when it does.
+    pub fn empty() -> Self {
+        StaggeredVelocity {
+            u: FaceField::zeros((0, 0)),
+            v: FaceField::zeros((0, 0)),
+        }
+    }
+
     /// Largest |u|, |v| over all stored values (ghosts included), cm/s.
     pub fn max_abs(&self) -> f64 {
         max_abs(&self.u).max(max_abs(&self.v))
