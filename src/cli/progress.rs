@@ -42,7 +42,7 @@ impl Progress for Bar {
         if let Some(bar) = &self.bar {
             // The message is formatted about a thousand times per run, not every step.
             let every = (bar.length().unwrap_or(1) / 1000).max(1);
-            if step as u64 % every == 0 {
+            if (step as u64).is_multiple_of(every) {
                 bar.set_position(step as u64);
                 bar.set_message(format!("{t:.4}/{}", self.t_end));
             }

@@ -111,7 +111,7 @@ mod tests {
             2.0,
         ];
         let hash = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40;
-        if hash % 7 == 0 {
+        if hash.is_multiple_of(7) {
             SPECIAL[(hash / 7) as usize % SPECIAL.len()]
         } else {
             (hash as f64 / (1u64 << 24) as f64) * 2.0 - 1.0

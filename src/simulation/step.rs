@@ -379,7 +379,7 @@ impl Simulation<'_> {
     /// (nearly) shut (every
     /// [`super::lumen::CHECK_EVERY`] steps).
     fn lumen_guard(&mut self) -> Option<Failure> {
-        if self.step % super::lumen::CHECK_EVERY != 0 {
+        if !self.step.is_multiple_of(super::lumen::CHECK_EVERY) {
             return None;
         }
         let (ib, watch) = (self.ib.as_ref()?, self.lumen.as_mut()?);

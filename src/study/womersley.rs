@@ -218,7 +218,7 @@ impl LastCycle {
             return;
         }
         self.slip = self.slip.max(speed);
-        if (step - self.first_step) % self.every != 0 {
+        if !(step - self.first_step).is_multiple_of(self.every) {
             return;
         }
         let t = step as f64 * dt;

@@ -185,7 +185,7 @@ pub fn saw_tooth_visibility_per_point(
     let mut scratch = TransferScratch::new();
     let mut force = vec![[0.0; 2]; n];
     let mut back = vec![[0.0; 2]; n];
-    let sign = |k: usize| if k % 2 == 0 { 1.0 } else { -1.0 };
+    let sign = |k: usize| if k.is_multiple_of(2) { 1.0 } else { -1.0 };
     let mut response = |c: usize, alternating: bool| -> Vec<f64> {
         for (k, f) in force.iter_mut().enumerate() {
             *f = [0.0; 2];

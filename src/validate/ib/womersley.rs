@@ -187,7 +187,8 @@ impl IbChannel {
         let (dt, inner) = (self.dt, self.inner);
         let mut force = StaggeredVelocity::zeros(&self.grid);
         let in_band = self.in_band();
-        let exact_inner = Field(&|x, t| inner.v(x, t));
+        let inner_velocity = |x, t| inner.v(x, t);
+        let exact_inner = Field(&inner_velocity);
         let sample_every = (self.steps_per_cycle / 20).max(1);
         let mut error_per_cycle = Vec::new();
         let mut max_disp = 0.0f64;
