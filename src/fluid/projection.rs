@@ -208,17 +208,17 @@ pub fn update_pressure(grid: &Grid, phi: &Array2<f64>, c: f64, p: &mut Array2<f6
                 return;
             }
             let row = row.as_slice_mut().expect("standard layout");
-            let ps = phi.row(jj - 1).to_slice().expect("standard layout");
             let pc = phi.row(jj).to_slice().expect("standard layout");
-            let pn = phi.row(jj + 1).to_slice().expect("standard layout");
             if c == 0.0 {
                 // Without Crank–Nicolson the increment is φ itself: `x − 0·∇²φ` is `x` for
-                // every finite ∇²φ, and the Laplacian's five reads are not needed.
+                // every finite ∇²φ, and the Laplacian's reads are not needed.
                 for (x, phi) in row[1..=nx].iter_mut().zip(&pc[1..=nx]) {
                     *x += phi;
                 }
                 return;
             }
+            let ps = phi.row(jj - 1).to_slice().expect("standard layout");
+            let pn = phi.row(jj + 1).to_slice().expect("standard layout");
             for ii in 1..=nx {
                 let x = pc[ii];
                 let lap =
