@@ -80,7 +80,7 @@ const SCENES: &[(&str, &str)] = &[
     ),
     (
         "dt_over_twice_the_limit",
-        "time.dt = 0.015 s is 2.40× the binding limit 6.2500e-3 s",
+        "time.dt = 0.015 s is 4.80× the binding limit 3.1250e-3 s",
     ),
     ("negative_end", "time.end = -1"),
     ("negative_viscosity", "fluid.viscosity = -0.04"),
@@ -381,7 +381,7 @@ fn bad_command_lines_are_refused() {
         // Refused only once the model knows its limits, still located at the override.
         (
             "time.dt=0.01",
-            "time.dt = 0.01 s is 12.01× the binding limit 8.3268e-4 s (convective CFL",
+            "time.dt = 0.01 s is 24.02× the binding limit 4.1634e-4 s (convective CFL",
         ),
     ];
     for (set, problem) in sets {

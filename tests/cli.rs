@@ -126,11 +126,11 @@ fn convection_off_is_not_listed() {
 
 #[test]
 fn check_warns_when_dt_exceeds_the_binding_limit() {
-    // 1e-3 s is 1.2× the default scene's binding limit 8.33e-4 s (its convective CFL under
-    // the stiff scheme): a warning.
-    let out = ibvessel(&["check", "cases/default.toml", "--set", "time.dt=1e-3"]);
+    // 6e-4 s is 1.44× the default scene's binding limit 4.16e-4 s (its convective CFL ½·h/U
+    // under the stiff scheme): a warning.
+    let out = ibvessel(&["check", "cases/default.toml", "--set", "time.dt=6e-4"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert!(stdout(&out).contains("warning: dt = 0.001 s exceeds the binding limit"));
+    assert!(stdout(&out).contains("warning: dt = 0.0006 s exceeds the binding limit"));
     // Over twice the limit: refused (exit 2) unless --force.
     let out = ibvessel(&["check", "cases/default.toml", "--set", "time.dt=0.1"]);
     assert_eq!(out.status.code(), Some(2));

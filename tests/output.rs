@@ -491,7 +491,7 @@ fn a_wrong_fields_value_is_refused_before_any_output() {
 #[test]
 fn a_womersley_run_plots_its_profiles_at_eight_phases_against_the_exact_one() {
     let dir = tempfile::tempdir().unwrap();
-    // Two periods of the 32-cell channel (starts from the exact solution): 800 steps.
+    // Two periods of the 32-cell channel (starts from the exact solution): 1600 steps.
     let status = ibvessel()
         .args(["run", "cases/flows/womersley_channel.toml", "--quiet"])
         .args(["--set", "time.cycles=2", "--set", "output.fields=false"])

@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 
 const SCENE: &str = "cases/flows/poiseuille_body_force.toml";
 /// 10 steps of a 16 × 4 channel.
-const SHORT: [&str; 4] = ["--set", "time.end=0.5", "--set", "output.fields=false"];
+const SHORT: [&str; 4] = ["--set", "time.end=0.25", "--set", "output.fields=false"];
 
 /// A CSV file as a header and rows of fields (RFC 4180 quoting).
 fn read_csv(file: &Path) -> (Vec<String>, Vec<Vec<String>>) {
@@ -143,7 +143,7 @@ fn an_unstable_variant_is_a_row_and_the_sweep_goes_on() {
     let ok = record(&header, &rows[1]);
     assert_eq!(ok["time.dt"], "1e-3");
     assert_eq!(ok["status"], "ok");
-    assert_eq!(ok["steps"], "500");
+    assert_eq!(ok["steps"], "250");
 }
 
 #[test]
@@ -220,7 +220,7 @@ fn the_slurm_script_runs_by_hand_and_collect_matches_a_local_sweep() {
     for name in names {
         let scene =
             std::fs::read_to_string(emit.join("scenes").join(format!("{name}.toml"))).unwrap();
-        assert!(scene.contains("end = 0.5"), "{scene}");
+        assert!(scene.contains("end = 0.25"), "{scene}");
         assert!(scene.contains("fields = false"), "{scene}");
     }
     let script_path = emit.join("sweep.slurm");

@@ -206,8 +206,8 @@ impl Effect {
             Effect::Convection { .. } => {
                 let u = model.velocity_scale();
                 (u > 0.0).then(|| DtLimit {
-                    dt: h / u,
-                    reason: format!("convective CFL h/U, h = {h} cm, U = {u} cm/s"),
+                    dt: super::params::convective_limit(h, u),
+                    reason: format!("convective CFL ½·h/U (AB2), h = {h} cm, U = {u} cm/s"),
                 })
             }
             Effect::Viscosity {

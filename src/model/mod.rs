@@ -23,8 +23,8 @@ mod warnings;
 pub use crate::periodic_box::PeriodicBox;
 pub use effects::{Effect, InletEffect, OpenEffect, OutletEffect};
 pub use params::{
-    convection_scheme, fluid_params, penalty_stiffness, solver_params, ExactSolution, IbParams,
-    InitialCondition, OutputPlan,
+    convection_scheme, convective_limit, fluid_params, penalty_stiffness, solver_params,
+    ExactSolution, IbParams, InitialCondition, OutputPlan, CONVECTIVE_COURANT,
 };
 pub use structures::{combined_limits, StructureEffect, WallForce};
 pub use time_step::DtChoice;

@@ -18,6 +18,22 @@ pub fn explicit_viscous_limit(density: f64, viscosity: f64, h: f64) -> f64 {
     h * h * density / (10.0 * viscosity)
 }
 
+/// The Courant number `UΔt/h` up to which the explicit (AB2) convection is stable: ½.
+/// AB2 with first-order upwind fluxes is linearly stable for `(|u| + |v|)Δt/h ≤ ½` (the
+/// upwind symbol's circle `|z + c| = c` leaves AB2's stability region at c = ½; along a
+/// diagonal the speed may be only 0.354 h/Δt). The van Leer fluxes of the normal artery at
+/// 256×1024 were measured stable at 0.40 and unstable at 0.54 (docs/validation.md, "The
+/// `stiff` scheme at large Δt"); the centred form has no damping of its own and fails
+/// earlier still at inflow rows (docs/model.md). The earlier limit h/U (a Courant number of
+/// 1) let scenes pass `check` at twice the Δt they could run.
+pub const CONVECTIVE_COURANT: f64 = 0.5;
+
+/// The explicit convection's time-step limit `½·h/U` for a velocity scale `U` (cm/s) on
+/// cells of width `h` (cm): see [`CONVECTIVE_COURANT`].
+pub fn convective_limit(h: f64, velocity_scale: f64) -> f64 {
+    CONVECTIVE_COURANT * h / velocity_scale
+}
+
 /// `viscous = "auto"` takes the explicit term while dt is at most this fraction of its limit
 /// (the half at which `check`'s limits are measured to stay bounded).
 pub const AUTO_EXPLICIT_VISCOUS_FRACTION: f64 = 0.5;

@@ -171,7 +171,8 @@ fn dt_limits_and_the_binding_one() {
     let m = model(CHANNEL, &["fluid.viscous=explicit"]);
     let h = 1.0 / 16.0;
     let conv = m.effects[0].dt_limit(&m).unwrap();
-    assert!((conv.dt - h / 6.0).abs() < 1e-15);
+    // AB2's Courant number ½ at the channel's peak inflow of 6 cm/s.
+    assert!((conv.dt - 0.5 * h / 6.0).abs() < 1e-15);
     let visc = m.effects[1].dt_limit(&m).unwrap();
     assert!((visc.dt - h * h * 1.05 / (10.0 * 0.25)).abs() < 1e-15);
     assert_eq!(m.binding_dt_limit().unwrap().dt, visc.dt.min(conv.dt));
@@ -247,4 +248,38 @@ fn treatment_of_effect(m: &Model) -> ViscousTreatment {
             _ => None,
         })
         .expect("a viscosity effect")
+}
+
+/// AB2 applied to `y' = z y/Δt` (z = λΔt) is stable when both roots of
+/// `ζ² − (1 + 3z/2)ζ + z/2 = 0` lie in the closed unit disc.
+fn ab2_stable(z: (f64, f64)) -> bool {
+    // ζ = (b ± √(b² − 2z))/2 with b = 1 + 3z/2, in complex arithmetic on (re, im) pairs.
+    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let b = (1.0 + 1.5 * z.0, 1.5 * z.1);
+    let b2 = mul(b, b);
+    let d = (b2.0 - 2.0 * z.0, b2.1 - 2.0 * z.1);
+    let (r, theta) = (d.0.hypot(d.1).sqrt(), 0.5 * d.1.atan2(d.0));
+    let s = (r * theta.cos(), r * theta.sin());
+    [(b.0 + s.0, b.1 + s.1), (b.0 - s.0, b.1 - s.1)]
+        .iter()
+        .all(|q| 0.5 * q.0.hypot(q.1) <= 1.0 + 1e-12)
+}
+
+#[test]
+fn the_convective_courant_number_is_within_ab2_upwind_stability() {
+    // First-order upwind at Courant number c has the symbol z(θ) = −c(1 − e^{−iθ}): a circle
+    // through 0 that leaves AB2's stability region at c = ½ exactly. `check`'s limit must lie
+    // inside (the old h/U, c = 1, did not).
+    let stable_at = |c: f64| {
+        (0..=720).all(|k| {
+            let t = k as f64 * std::f64::consts::PI / 360.0;
+            ab2_stable((-c * (1.0 - t.cos()), -c * t.sin()))
+        })
+    };
+    assert!(stable_at(CONVECTIVE_COURANT));
+    assert!(!stable_at(1.0), "h/U is beyond AB2's reach");
+    assert!(
+        !stable_at(1.05 * CONVECTIVE_COURANT),
+        "½ is the sharp bound"
+    );
 }

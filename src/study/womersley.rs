@@ -95,8 +95,12 @@ fn wall(name: &str, x: f64, ly: f64, ds: f64) -> Structure {
     Structure::new(c, None)
 }
 
-/// The binding time-step limit: the IB forces' limit, convection's h/U (U the inviscid core
-/// amplitude A/(ρω), an upper bound of the speed) and, when explicit, the viscous limit.
+/// The study's time-step yardstick, which its `dt_factor`s multiply: the IB forces' limit,
+/// the Courant-number-1 time h/U (U the inviscid core amplitude A/(ρω), an upper bound of
+/// the speed) and, when explicit, the viscous limit. Not `check`'s convective limit
+/// (`model::convective_limit`, ½·h/U): the ladder's Δt were chosen and documented on this
+/// yardstick, and the channel's flow is parallel to its walls, so the convective term it
+/// integrates vanishes up to the walls' smearing and does not bind.
 fn dt_limit(ib: &IbSystem, k: &Knobs) -> f64 {
     let h = k.h();
     let mut limit = ib.binding_dt_limit(RHO, h).map_or(f64::INFINITY, |l| l.dt);
