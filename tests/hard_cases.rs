@@ -376,11 +376,20 @@ fn a_wall_one_kernel_width_from_a_non_periodic_side() {
     // 0.26 h, which the stretch guard stops (measured).
     let (dir, code, s) = channel_case(|t| t + ring, &["--set", "ib.penalty_stiffness=1e5"]);
     assert_channel_stable(&dir, code, &s);
-    assert!(s["effects"]
-        .as_array()
-        .unwrap()
+    // One entry per force of the ring, named as `check` lists it.
+    let effects = s["effects"].as_array().unwrap();
+    assert!(
+        effects
+            .iter()
+            .any(|e| e == "wall force: ring: penalty mass"),
+        "{effects:?}"
+    );
+    let walls = effects
         .iter()
-        .any(|e| e == "wall force"));
+        .filter(|e| e.as_str().unwrap().starts_with("wall force: ring: "));
+    let labels: Vec<_> = walls.collect();
+    let distinct: std::collections::HashSet<_> = labels.iter().collect();
+    assert_eq!(distinct.len(), labels.len(), "{effects:?}");
 }
 
 /// The unconverged-solve guard fires: one multigrid cycle per solve to a 1e-14 tolerance

@@ -114,6 +114,16 @@ impl Effect {
         }
     }
 
+    /// The name with what tells one effect of a kind from another (`wall force: left:
+    /// bending`, one per force of each curve), as `ibvessel check` starts its line: the list
+    /// `summary.json` records.
+    pub fn label(&self) -> String {
+        match self {
+            Effect::Structure(e) => format!("{}: {}: {}", self.name(), e.structure, e.force.name()),
+            _ => self.name().to_string(),
+        }
+    }
+
     /// One line on what is computed, with the values.
     pub fn describe(&self) -> String {
         match self {

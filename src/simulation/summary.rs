@@ -27,7 +27,7 @@ pub fn build(
         "wall_seconds_per_simulated_second": wall / model.t_end.max(1e-300),
         "max_divergence": recorder.max_divergence,
         "final_rel_l2_error": recorder.last_error,
-        "effects": model.effects.iter().map(|e| e.name()).collect::<Vec<_>>(),
+        "effects": model.effects.iter().map(|e| e.label()).collect::<Vec<_>>(),
         // Added for `ibvessel compare`: the cycle length its statistics use, and the largest
         // stable dt (the binding limit `ibvessel check` prints; null when nothing limits dt).
         "period": model.period,
