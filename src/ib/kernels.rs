@@ -60,6 +60,15 @@ pub trait Kernel: Send + Sync {
         let _ = normal;
         self.weights(r0, out);
     }
+    /// Both velocity components' weights along one axis for the same point, whose stencils
+    /// sit on nodes half a cell apart: `a` and `b` are `(normal, r0, out)` as for
+    /// [`Self::component_weights`], with `b`'s `r0` = `a`'s ± ½ up to round-off (the sign
+    /// tells which: `b`'s first node is then the same as `a`'s or one lower). By default two
+    /// evaluations; [`Cosine4`] turns one angle's sine and cosine into both.
+    fn staggered_weights(&self, a: (bool, f64, &mut [f64]), b: (bool, f64, &mut [f64])) {
+        self.component_weights(a.0, a.1, a.2);
+        self.component_weights(b.0, b.1, b.2);
+    }
     /// `1/Σφ²` at its worst (largest Σφ²) over the position and over the components'
     /// weights: the width in cells of the fluid a wall point is coupled to, which the explicit
     /// time-step estimates take as the mass the wall's forces accelerate (`stability.rs`).
@@ -251,14 +260,36 @@ impl Kernel for Cosine4 {
         }
     }
     fn weights(&self, r0: f64, out: &mut [f64]) {
-        // r0 ∈ [1, 2): the four arguments are r0, r0−1, r0−2, r0−3; cos(π(r−1)/2) = sin(πr/2)
-        // etc., so one sin/cos pair serves the whole stencil.
+        // One sin/cos pair serves the whole stencil (`cosine4_from`).
         let (s, c) = (0.5 * PI * r0).sin_cos();
-        out[0] = 0.25 * (1.0 + c);
-        out[1] = 0.25 * (1.0 + s);
-        out[2] = 0.25 * (1.0 - c);
-        out[3] = 0.25 * (1.0 - s);
+        cosine4_from(s, c, out);
     }
+    /// Half a cell turns the angle πr/2 by π/4, so `b`'s sine and cosine are sums of `a`'s
+    /// over √2: one `sin_cos` for both components instead of two (within a few ulps of `b`'s
+    /// own; the test `the_staggered_pair_matches_two_evaluations` bounds it). The stencils'
+    /// `sin_cos` were ≈ 6 % of the paper-grid step (docs/benchmarks.md).
+    fn staggered_weights(&self, a: (bool, f64, &mut [f64]), b: (bool, f64, &mut [f64])) {
+        let (s, c) = (0.5 * PI * a.1).sin_cos();
+        cosine4_from(s, c, a.2);
+        let k = std::f64::consts::FRAC_1_SQRT_2;
+        let (sb, cb) = if b.1 < a.1 {
+            ((s - c) * k, (c + s) * k)
+        } else {
+            ((s + c) * k, (c - s) * k)
+        };
+        cosine4_from(sb, cb, b.2);
+    }
+}
+
+/// The cosine kernel's four weights from the sine and cosine of `πr0/2`, `r0 ∈ [1, 2)`: the
+/// arguments r0, r0−1, r0−2, r0−3 turn the angle by quarter turns, cos(π(r−1)/2) = sin(πr/2)
+/// etc.
+#[inline]
+fn cosine4_from(s: f64, c: f64, out: &mut [f64]) {
+    out[0] = 0.25 * (1.0 + c);
+    out[1] = 0.25 * (1.0 + s);
+    out[2] = 0.25 * (1.0 - c);
+    out[3] = 0.25 * (1.0 - s);
 }
 
 /// Peskin's standard 4-point kernel (Acta Numerica 2002).

@@ -248,3 +248,51 @@ fn floor_to_isize_matches_floor() {
         assert_eq!(floor_to_isize(x), x.floor() as isize, "x = {x:e}");
     }
 }
+
+/// The two components' weights from `staggered_weights` against one `component_weights` each,
+/// at random points and at the nodes and half-nodes themselves (where the pair's second
+/// stencil may start at either of two nodes): the largest difference. The points are dyadic
+/// (multiples of 2⁻²⁰), so `s ± ½` and both `r0` are exact and what remains is the pair's own
+/// round-off; in a run the position's rounding in `(x − origin)/h` (an ulp of s) differs
+/// between the components as much as this.
+fn staggered_pair_error(k: &dyn Kernel, normal_first: bool) -> f64 {
+    let w = k.support();
+    let mut state = 7;
+    let mut worst: f64 = 0.0;
+    let dyadic = |x: f64| (x * 1048576.0).round() / 1048576.0;
+    let mut points: Vec<f64> = (0..4000)
+        .map(|_| dyadic(40.0 * lcg(&mut state) - 20.0))
+        .collect();
+    points.extend((-8..=8).map(|n| 0.5 * n as f64));
+    for s in points {
+        for shift in [-0.5, 0.5] {
+            let (_, ra) = stencil_start(s, w);
+            let (_, rb) = stencil_start(s + shift, w);
+            let (mut a, mut b) = ([0.0; MAX_SUPPORT], [0.0; MAX_SUPPORT]);
+            k.staggered_weights((normal_first, ra, &mut a), (!normal_first, rb, &mut b));
+            let (mut a1, mut b1) = ([0.0; MAX_SUPPORT], [0.0; MAX_SUPPORT]);
+            k.component_weights(normal_first, ra, &mut a1);
+            k.component_weights(!normal_first, rb, &mut b1);
+            for m in 0..w {
+                worst = worst.max((a[m] - a1[m]).abs()).max((b[m] - b1[m]).abs());
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_staggered_pair_matches_two_evaluations() {
+    for kind in KernelKind::ALL {
+        let k = kind.kernel();
+        for normal_first in [true, false] {
+            let e = staggered_pair_error(k, normal_first);
+            if kind == KernelKind::Cosine4 {
+                // Round-off of the rotation by π/4 and of sin_cos (weights ≤ ½, ulp 5.6e-17).
+                assert!(e <= f64::EPSILON, "{kind:?}: {e:e}");
+            } else {
+                assert_eq!(e, 0.0, "{kind:?}: the default evaluates each component");
+            }
+        }
+    }
+}

@@ -218,6 +218,12 @@ fn stencil_on(
     let x_is_normal = c == Component::U;
     kernel.component_weights(x_is_normal, rx, &mut st.wx);
     kernel.component_weights(!x_is_normal, ry, &mut st.wy);
+    place((ax, ay), (i0, j0), w, st);
+}
+
+/// A stencil's storage indices and strip key from its first nodes `(i0, j0)`.
+#[inline]
+fn place((ax, ay): (Axis, Axis), (i0, j0): (isize, isize), w: usize, st: &mut Stencil) {
     ax.fill(i0, w, &mut st.cols);
     ay.fill(j0, w, &mut st.rows);
     st.key = if ay.periodic {
@@ -320,9 +326,18 @@ impl TransferGrid {
         p: [f64; 2],
         out: &mut [Stencil; 2],
     ) {
+        // Along each axis one component's nodes are half a cell from the other's (`axes`), so
+        // the kernel may derive both sets of weights at once (`Kernel::staggered_weights`).
         let [su, sv] = out;
-        stencil_on(axes[0], kernel, w, Component::U, p, su);
-        stencil_on(axes[1], kernel, w, Component::V, p, sv);
+        let [(ux, uy), (vx, vy)] = *axes;
+        let (iu, rxu) = stencil_start((p[0] - ux.origin) / ux.h, w);
+        let (iv, rxv) = stencil_start((p[0] - vx.origin) / vx.h, w);
+        let (ju, ryu) = stencil_start((p[1] - uy.origin) / uy.h, w);
+        let (jv, ryv) = stencil_start((p[1] - vy.origin) / vy.h, w);
+        kernel.staggered_weights((true, rxu, &mut su.wx), (false, rxv, &mut sv.wx));
+        kernel.staggered_weights((true, ryv, &mut sv.wy), (false, ryu, &mut su.wy));
+        place((ux, uy), (iu, ju), w, su);
+        place((vx, vy), (iv, jv), w, sv);
     }
 
     /// `out[k] = (J u)(X_k)`: the velocity at each point (parallel over points).
