@@ -171,12 +171,18 @@ impl FftPoisson {
             .zip(x_rows)
             .enumerate()
             .for_each(|(c, (((re, sp), scr), mut xs))| {
-                let rows = re.chunks_exact_mut(nx).zip(sp.chunks_exact_mut(nxc));
-                for (l, ((a, b), mut dst)) in rows.zip(xs.rows_mut()).enumerate() {
-                    let j = c * rc + l;
-                    for (k, v) in b.iter_mut().enumerate() {
-                        *v = spec_t[k * ny + j];
+                // The chunk's half spectra gathered column by column: each column's values for
+                // the chunk's rows are contiguous in `spec_t`, where gathering row by row
+                // touched `nxc` pages per row (≈ 3 % of the paper-grid step, the TLB's misses).
+                let j0 = c * rc;
+                for k in 0..nxc {
+                    let column = &spec_t[k * ny + j0..k * ny + j0 + sp.len() / nxc];
+                    for (l, v) in column.iter().enumerate() {
+                        sp[l * nxc + k] = *v;
                     }
+                }
+                let rows = re.chunks_exact_mut(nx).zip(sp.chunks_exact_mut(nxc));
+                for ((a, b), mut dst) in rows.zip(xs.rows_mut()) {
                     // The spectrum is Hermitian up to round-off; c2r wants these exactly real.
                     b[0].im = 0.0;
                     if nx % 2 == 0 {
