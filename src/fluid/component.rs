@@ -363,12 +363,26 @@ where
                 if free {
                     m = m.max(kernel(r * width + range.start, &mut row[range]));
                 } else if ZERO {
-                    row[range].fill(0.0);
+                    zero_run(&mut row[range]);
                 }
             });
             m
         })
         .reduce(|| 0.0, f64::max)
+}
+
+/// Zeroes a run of faces that are not free: at most a few at each end of a memory row (whole
+/// rows only in the ghost layers), where `fill` was a call to `memset` per run — ≈ 1.6 % of
+/// the paper-grid step, for one to three stores.
+#[inline(always)]
+pub(super) fn zero_run(run: &mut [f64]) {
+    match run {
+        [] => {}
+        [a] => *a = 0.0,
+        [a, b] => (*a, *b) = (0.0, 0.0),
+        [a, b, c] => (*a, *b, *c) = (0.0, 0.0, 0.0),
+        _ => run.fill(0.0),
+    }
 }
 
 /// Splits memory row `r` (of `width` stored values, orientation `T`) into ranges that are

@@ -8,7 +8,7 @@
 //!   second-order extrapolation limited by van Leer's limiter (TVD); first-order upwind where
 //!   the far upwind value lies beyond the ghost layer. Dissipative where the solution is rough.
 
-use super::component::{row_runs, ComponentFrame, Map};
+use super::component::{row_runs, zero_run, ComponentFrame, Map};
 use super::limiter::interior_fluxes;
 use crate::grid::SideBc;
 
@@ -98,7 +98,7 @@ impl<'a, const T: bool> Convection<'a, T> {
         let width = fl.ma.width;
         row_runs::<T>(r, width, fl.f, |range, free| {
             if !free {
-                return out[range].fill(0.0);
+                return zero_run(&mut out[range]);
             }
             let (start, run) = (r * width + range.start, &mut out[range]);
             let p0 = start % width;

@@ -4,7 +4,7 @@
 //! array per component, read and rewritten in place.
 
 use super::component::{
-    max_finite_magnitude, par_free_faces, par_free_runs, row_runs, ComponentFrame, Map,
+    max_finite_magnitude, par_free_faces, par_free_runs, row_runs, zero_run, ComponentFrame, Map,
 };
 use super::convection::{Convection, CrossRows, InterfaceScratch};
 use super::viscous::laplacian_run;
@@ -104,7 +104,7 @@ impl<'a, const T: bool> Predictor<'a, T> {
                     let (row, hist) = (&mut row[range.clone()], &mut hist[range]);
                     self.run(start, &cross, row, hist, &mut scratch);
                 } else {
-                    row[range].fill(0.0);
+                    zero_run(&mut row[range]);
                 }
             });
         }
