@@ -20,12 +20,12 @@ pub fn explicit_viscous_limit(density: f64, viscosity: f64, h: f64) -> f64 {
 
 /// The Courant number `UΔt/h` up to which the explicit (AB2) convection is stable: ½.
 /// AB2 with first-order upwind fluxes is linearly stable for `(|u| + |v|)Δt/h ≤ ½` (the
-/// upwind symbol's circle `|z + c| = c` leaves AB2's stability region at c = ½; along a
-/// diagonal the speed may be only 0.354 h/Δt). The van Leer fluxes of the normal artery at
+/// upwind symbol's circle `|z + c| = c` leaves AB2's stability region at c = ½; a flow along
+/// a diagonal is bound at a speed of 0.354 h/Δt). The van Leer fluxes of the normal artery at
 /// 256×1024 were measured stable at 0.40 and unstable at 0.54 (docs/validation.md, "The
-/// `stiff` scheme at large Δt"); the centred form has no damping of its own and fails
-/// earlier still at inflow rows (docs/model.md). The earlier limit h/U (a Courant number of
-/// 1) let scenes pass `check` at twice the Δt they could run.
+/// `stiff` scheme at large Δt"); the centred form has no damping of its own and leans on the
+/// viscosity (docs/model.md). The earlier limit h/U (a Courant number of 1) let scenes pass
+/// `check` at twice the Δt they could run.
 pub const CONVECTIVE_COURANT: f64 = 0.5;
 
 /// The explicit convection's time-step limit `½·h/U` for a velocity scale `U` (cm/s) on
