@@ -16,7 +16,7 @@ use super::curve::Curve;
 use super::forces::LagrangianForce;
 use super::kernels::KernelKind;
 use super::stability::{binding, DtLimit, StabilityContext};
-use super::transfer::{SpreadStrategy, TransferGrid, TransferScratch};
+use super::transfer::{SpreadFootprint, SpreadStrategy, TransferGrid, TransferScratch};
 use crate::fluid::{FluidError, FluidSolver, SolverParams, StepStats};
 use crate::grid::{BoundaryConditions, Side, StaggeredVelocity};
 use crate::phase_times::{Phase, PhaseTimer};
@@ -90,6 +90,10 @@ pub struct IbSystem {
     scratch: TransferScratch,
     /// `S(X^{n+½})F^{n+½}` (+ the extra Eulerian force), dyn/cm³.
     force: StaggeredVelocity,
+    /// Per structure, the faces its last spread wrote; `force_is_spreads`: `force` holds
+    /// nothing else (no extra force), so clearing those faces clears it.
+    footprints: Vec<SpreadFootprint>,
+    force_is_spreads: bool,
     /// The fluid used for the preliminary half step of `PaperTwoStep`.
     half_fluid: Option<FluidSolver>,
     /// Boundary data at n+½ for the half step (mean of n and n+1).
@@ -177,6 +181,8 @@ impl IbSystem {
             spread_strategy: SpreadStrategy::default(),
             scratch,
             force: StaggeredVelocity::zeros(&fluid.grid),
+            footprints: Vec::new(),
+            force_is_spreads: true,
             half_fluid,
             bc_half,
             steps: 0,
@@ -396,19 +402,27 @@ impl IbSystem {
 
     /// `force = S(X^{n+½})F^{n+½} + extra`.
     fn spread_forces(&mut self, extra: Option<&StaggeredVelocity>) {
+        let n = self.structures.len();
         match extra {
             Some(e) => {
                 self.force.u.assign(&e.u);
                 self.force.v.assign(&e.v);
             }
+            // Only the last spreads' faces are non-zero: clear those (a few per row and wall).
+            None if self.force_is_spreads && self.footprints.len() == n => {
+                let (fu, fv) = (self.force.u.view_mut(), self.force.v.view_mut());
+                self.transfer.clear_footprints(&self.footprints, fu, fv);
+            }
             None => {
-                // Two full arrays each step: on both threads (`fill` is one).
-                self.force.u.par_map_inplace(|x| *x = 0.0);
-                self.force.v.par_map_inplace(|x| *x = 0.0);
+                self.force.u.fill(0.0);
+                self.force.v.fill(0.0);
             }
         }
+        self.force_is_spreads = extra.is_none();
+        self.footprints.resize_with(n, SpreadFootprint::default);
         let kernel = self.kernel.kernel();
-        for s in &self.structures {
+        let n_rows = self.transfer.storage_rows();
+        for (s, footprint) in self.structures.iter().zip(&mut self.footprints) {
             self.transfer.spread_with_stencils(
                 kernel,
                 &s.stencils,
@@ -419,6 +433,7 @@ impl IbSystem {
                 &mut self.scratch,
                 self.spread_strategy,
             );
+            footprint.record(&s.stencils, kernel.support(), n_rows);
         }
     }
 

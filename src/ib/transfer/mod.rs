@@ -24,8 +24,10 @@ use ndarray::ArrayView2;
 use rayon::prelude::*;
 
 mod bench;
+mod footprint;
 mod spread;
 pub use bench::bench_transfer;
+pub use footprint::SpreadFootprint;
 
 /// Which face array a stencil refers to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
