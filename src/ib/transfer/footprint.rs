@@ -44,8 +44,17 @@ impl SpreadFootprint {
             .iter()
             .enumerate()
             .filter(|(_, x)| x.0 <= x.1);
-        for (r, &(lo, hi)) in written {
-            f.slice_mut(s![r, lo as usize..=hi as usize]).fill(0.0);
+        let width = f.ncols();
+        // Flat rows where the layout allows (the solver's arrays): ndarray's `slice_mut` per
+        // row took 5 % of the step.
+        if let Some(flat) = f.as_slice_mut() {
+            for (r, &(lo, hi)) in written {
+                flat[r * width + lo as usize..=r * width + hi as usize].fill(0.0);
+            }
+        } else {
+            for (r, &(lo, hi)) in written {
+                f.slice_mut(s![r, lo as usize..=hi as usize]).fill(0.0);
+            }
         }
     }
 }
