@@ -2,8 +2,8 @@
 //!
 //! The spread IB force is zero except within a support of the walls: a few faces per row and
 //! wall. Zeroing both face arrays every step stored 4 MB at 256×1024 (the largest `memset` of
-//! the step) to clear a few hundred kilobytes; clearing the recorded faces leaves every value
-//! the same, because no face outside them was written.
+//! the step) to clear those few; clearing the recorded faces leaves every value the same,
+//! because no face outside them was written.
 
 #[cfg(test)]
 use super::SpreadStrategy;
