@@ -13,6 +13,12 @@ use toml::Spanned;
 use super::document::{KeyPath, OverrideRegion, Seg};
 use crate::error::SceneError;
 
+/// The deepest `--set` path accepted; the deepest scene key has under ten segments. Walking and
+/// reporting a path costs time and stack in its depth, so an absurd one is refused up front.
+const MAX_PATH_SEGMENTS: usize = 32;
+/// The longest `--set` key accepted, in characters, for the same reason.
+const MAX_PATH_CHARS: usize = 1000;
+
 /// One `--set` argument, split and checked.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Override {
@@ -32,6 +38,8 @@ impl Override {
                 "expected KEY=VALUE, e.g. --set fluid.viscosity=0.25",
             ));
         };
+        check_key_size(key)
+            .map_err(|m| SceneError::plain(format!("--set {}", shorten(text)), m))?;
         let path = KeyPath::parse(key.trim()).ok_or_else(|| {
             SceneError::plain(
                 &source,
@@ -59,6 +67,28 @@ impl Override {
             path,
             value,
         })
+    }
+}
+
+/// Refuses a key path (of `--set` or `--vary`) longer or deeper than any scene key could be.
+pub fn check_key_size(key: &str) -> Result<(), String> {
+    let key_chars = key.trim().chars().count();
+    let segments = key.split('.').count();
+    if key_chars > MAX_PATH_CHARS || segments > MAX_PATH_SEGMENTS {
+        return Err(format!(
+            "the key path is too long ({key_chars} characters, {segments} parts; \
+             at most {MAX_PATH_CHARS} characters and {MAX_PATH_SEGMENTS} parts)"
+        ));
+    }
+    Ok(())
+}
+
+/// The text cut to its first characters, so a refused huge argument does not flood the terminal.
+pub fn shorten(text: &str) -> String {
+    const SHOWN: usize = 60;
+    match text.char_indices().nth(SHOWN) {
+        Some((cut, _)) => format!("{}…", &text[..cut]),
+        None => text.to_string(),
     }
 }
 
@@ -223,6 +253,10 @@ mod tests {
         assert!(Override::parse("novalue").is_err());
         assert!(Override::parse("a..b=1").is_err());
         assert!(Override::parse("=1").is_err());
+        let deep = format!("a{}=1", ".a".repeat(MAX_PATH_SEGMENTS));
+        assert!(Override::parse(&deep).is_err());
+        let ok = format!("a{}=1", ".a".repeat(MAX_PATH_SEGMENTS - 1));
+        assert!(Override::parse(&ok).is_ok());
     }
 
     #[test]

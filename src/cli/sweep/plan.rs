@@ -7,6 +7,7 @@ use std::collections::{HashMap, HashSet};
 
 use super::CliError;
 use crate::scene::document::KeyPath;
+use crate::scene::overrides::{check_key_size, shorten};
 
 /// Longest variant folder name kept as is (file systems allow 255 bytes).
 const MAX_NAME: usize = 200;
@@ -26,6 +27,7 @@ pub(super) fn parse_vary(text: &str) -> Result<Axis, CliError> {
         ));
     };
     let key = key.trim();
+    check_key_size(key).map_err(|m| CliError::input(format!("--vary {}: {m}", shorten(text))))?;
     let path = KeyPath::parse(key).ok_or_else(|| {
         bad(format!(
             "\"{key}\" is not a dotted key path such as fluid.viscosity"
