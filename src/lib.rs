@@ -15,6 +15,7 @@ pub mod fluid;
 pub mod forcing;
 pub mod grid;
 pub mod ib;
+pub mod input_file;
 pub mod model;
 pub mod multigrid;
 pub mod open_vessel;

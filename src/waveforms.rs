@@ -35,7 +35,9 @@ pub fn load(name: &str, origin: &str) -> Result<Waveform, String> {
         tried.push(given.to_path_buf());
     }
     for path in &tried {
-        if path.is_file() {
+        // Anything that exists is read, so a folder or a device is refused as such by the
+        // reader rather than reported missing.
+        if path.exists() {
             return Waveform::from_file(path, None).map_err(|e| e.to_string());
         }
     }

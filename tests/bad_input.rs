@@ -95,28 +95,28 @@ const SCENES: &[(&str, &str)] = &[
     // Centerline files (cases/bad/centerlines/): each error names the file.
     (
         "centerline_empty",
-        "centerlines/empty.csv:0: no header line `x,y,radius`",
+        "centerlines/empty.csv: no header line `x,y,radius`",
     ),
     (
         "centerline_truncated",
         "centerlines/truncated.csv:11: expected 3 columns, found 2",
     ),
-    ("centerline_binary", "centerlines/binary.csv:0: not UTF-8 text"),
+    ("centerline_binary", "centerlines/binary.csv: not UTF-8 text"),
     (
         "centerline_nan",
         "centerlines/nan.csv:8 (column y_cm): NaN is not finite",
     ),
     (
         "centerline_one_point",
-        "centerlines/one_point.csv:0: 1 centerline points; need at least 2",
+        "centerlines/one_point.csv: 1 centerline points; need at least 2",
     ),
     (
         "centerline_self_intersecting",
-        "centerlines/self_intersecting.csv:0: the left wall crosses itself",
+        "centerlines/self_intersecting.csv: the left wall crosses itself",
     ),
     (
         "centerline_outside_domain",
-        "centerlines/outside_domain.csv:0: the first point's end at (2.5000, 11.0000) cm lies outside the domain",
+        "centerlines/outside_domain.csv: the first point's end at (2.5000, 11.0000) cm lies outside the domain",
     ),
     ("non_square_cells", "expected square cells"),
     (
@@ -179,7 +179,7 @@ const SCENES: &[(&str, &str)] = &[
     ),
     (
         "waveform_is_directory",
-        "driving.inlet_waveform: waveform file waveforms not found",
+        "driving.inlet_waveform: cases/bad/waveforms: cannot read: not a regular file",
     ),
     (
         "waveform_one_point",

@@ -88,7 +88,7 @@ fn echo(quiet: bool) -> Echo {
 /// is not the scene the checkpoint carries (edited since, or another run's folder).
 fn model_of_checkpoint(dir: &Path, path: &Path, c: &Checkpoint) -> Result<Model, CliError> {
     let scene_path = dir.join("scene.toml");
-    let text = std::fs::read_to_string(&scene_path).map_err(|e| {
+    let text = crate::input_file::read_text(&scene_path).map_err(|e| {
         CliError::input(format!(
             "{}: cannot read the run's scene: {e}",
             scene_path.display()

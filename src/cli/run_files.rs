@@ -104,7 +104,7 @@ impl RunFiles {
             return;
         }
         let _ = self.plots(model);
-        let summary = std::fs::read_to_string(self.folder.summary())
+        let summary = crate::input_file::read_text(self.folder.summary())
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
         if let Some(summary) = summary {

@@ -22,7 +22,7 @@ impl Series {
     /// Reads and parses `path`. Only whole lines count: a run killed inside the write of its
     /// last row can leave that row without its line break ([`crate::output::series`]).
     pub fn read(path: &Path) -> Result<Series, CompareError> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::input_file::read_text(path)
             .map_err(|e| CompareError::new(format!("{}: cannot read: {e}", path.display())))?;
         Series::parse(crate::output::series::complete_lines(&text), path)
     }

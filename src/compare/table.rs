@@ -42,7 +42,7 @@ impl FinishedRun {
                 )));
             }
         }
-        let text = std::fs::read_to_string(&summary_path).map_err(|e| {
+        let text = crate::input_file::read_text(&summary_path).map_err(|e| {
             CompareError::new(format!("{}: cannot read: {e}", summary_path.display()))
         })?;
         let summary: Value = serde_json::from_str(&text).map_err(|e| {
@@ -136,7 +136,7 @@ fn stopped_unstable(summary: &Value) -> Option<String> {
 
 /// `[time].period` of a resolved scene file (1 s, the schema default, when `[time]` has none).
 fn scene_period(path: &Path) -> Option<f64> {
-    let doc: toml::Table = std::fs::read_to_string(path).ok()?.parse().ok()?;
+    let doc: toml::Table = crate::input_file::read_text(path).ok()?.parse().ok()?;
     let time = doc.get("time")?.as_table()?;
     match time.get("period") {
         Some(p) => p.as_float().or_else(|| p.as_integer().map(|i| i as f64)),

@@ -19,7 +19,7 @@ pub fn after_run(folder: &RunFolder, enabled: bool) -> Result<Vec<PathBuf>, Stri
         return Ok(Vec::new());
     }
     let series = Series::read(&folder.series()).map_err(|e| e.to_string())?;
-    let summary: Option<serde_json::Value> = std::fs::read_to_string(folder.summary())
+    let summary: Option<serde_json::Value> = crate::input_file::read_text(folder.summary())
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok());
     let mut plots = series_plots(&series);

@@ -30,7 +30,7 @@ pub struct LoadedScene {
 /// Reads, overrides, deserialises and validates a scene file.
 pub fn load_scene(path: &Path, overrides: &[String]) -> Result<LoadedScene, SceneError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::input_file::read_text(path)
         .map_err(|e| SceneError::plain(&origin, format!("cannot read the scene file: {e}")))?;
     parse_scene(&text, &origin, overrides)
 }

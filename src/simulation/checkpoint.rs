@@ -128,7 +128,8 @@ fn listed(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 
 /// Reads one checkpoint file, checking its magic, format, length and checksum.
 pub fn read(path: &Path) -> Result<Checkpoint, CheckpointError> {
-    let bytes = std::fs::read(path).map_err(|e| CheckpointError::corrupt(path, e.to_string()))?;
+    let bytes = crate::input_file::read_bytes(path)
+        .map_err(|e| CheckpointError::corrupt(path, e.to_string()))?;
     if bytes.len() < HEADER_BYTES || &bytes[..8] != MAGIC {
         return Err(CheckpointError::corrupt(path, "not an ibvessel checkpoint"));
     }

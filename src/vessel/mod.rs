@@ -30,13 +30,22 @@ pub enum VesselError {
         reason: String,
     },
     /// A centerline file problem; `line` is 1-based (0: the file as a whole).
-    #[error("{file}:{line}{}: {message}", column.as_ref().map(|c| format!(" (column {c})")).unwrap_or_default())]
+    #[error("{file}{}{}: {message}", line_suffix(*line), column.as_ref().map(|c| format!(" (column {c})")).unwrap_or_default())]
     Centerline {
         file: String,
         line: usize,
         column: Option<String>,
         message: String,
     },
+}
+
+/// `:LINE`, or nothing for a problem with the file as a whole (line 0).
+fn line_suffix(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!(":{line}")
+    }
 }
 
 /// Walls and regions of one vessel on a grid of mesh width h.

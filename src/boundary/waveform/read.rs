@@ -17,7 +17,7 @@ impl Waveform {
     pub fn from_file(path: impl AsRef<Path>, period: Option<f64>) -> Result<Self, WaveformError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| WaveformError::Io {
+        let text = crate::input_file::read_text(path).map_err(|source| WaveformError::Io {
             file: file.clone(),
             source,
         })?;

@@ -213,7 +213,7 @@ exit "$status"
 /// `ibvessel sweep --collect DIR`.
 pub(super) fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
     let path = dir.join("sweep.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = crate::input_file::read_text(&path).map_err(|e| {
         CliError::input(format!(
             "{}: cannot read the sweep manifest ({e}); --collect takes the folder given to --emit-slurm",
             path.display()
@@ -277,7 +277,7 @@ fn status_of(summary: &serde_json::Value) -> Status {
 
 /// The outcome of one task from what it left in its folder.
 fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
-    if let Ok(text) = std::fs::read_to_string(crate::output::RunFolder::new(run).summary()) {
+    if let Ok(text) = crate::input_file::read_text(crate::output::RunFolder::new(run).summary()) {
         return match serde_json::from_str(&text) {
             Ok(summary) => match status_of(&summary) {
                 Status::Ok => (Status::Ok, Some(summary)),
@@ -286,10 +286,10 @@ fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
             Err(_) => (Status::Failed, None),
         };
     }
-    match std::fs::read_to_string(run.join("exit_code")) {
+    match crate::input_file::read_text(run.join("exit_code")) {
         Err(_) => (Status::Missing, None),
         Ok(_) => {
-            let log = std::fs::read_to_string(run.join("run.log")).unwrap_or_default();
+            let log = crate::input_file::read_text(run.join("run.log")).unwrap_or_default();
             if log.contains(UNSTABLE_MARKER) {
                 (Status::Unstable, None)
             } else {

@@ -35,7 +35,7 @@ pub struct Ib2dStructure {
 /// Rows of one table: (line, values), checked for count and width.
 fn table(path: &Path, width: usize, what: &str) -> Result<Vec<(usize, Vec<f64>)>, VesselError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::input_file::read_text(path)
         .map_err(|e| err(&file, 0, None, format!("cannot read: {e}")))?;
     let mut rows = text
         .lines()

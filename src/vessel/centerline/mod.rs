@@ -149,8 +149,8 @@ pub(crate) fn err(
 pub fn read(path: impl AsRef<Path>) -> Result<Centerline, VesselError> {
     let path = path.as_ref();
     let file = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| err(&file, 0, None, format!("cannot read: {e}")))?;
+    let bytes = crate::input_file::read_bytes(path)
+        .map_err(|e| err(&file, 0, None, format!("cannot read: {e}")))?;
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
