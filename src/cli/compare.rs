@@ -29,6 +29,7 @@ enum Input {
 
 pub fn compare(args: &CompareArgs) -> Result<u8, CliError> {
     let inputs = classify(args)?;
+    super::output_folder(&args.out, "--out")?;
     let scenes: Vec<(&Model, PathBuf)> = inputs
         .iter()
         .filter_map(|i| match i {
@@ -99,6 +100,15 @@ fn classify(args: &CompareArgs) -> Result<Vec<Input>, CliError> {
                 .map_err(|e| e.to_string())
                 .and_then(|l| Model::from_scene(&l).map_err(|e| e.to_string()))
                 .and_then(|model| {
+                    // A run without a vessel writes none of the columns compared; running it
+                    // only to fail on its series would waste the run.
+                    if matches!(model.scenario, crate::model::Scenario::Plain) {
+                        return Err(format!(
+                            "{}: the scene has no vessel ([vessel]); compare needs the vessel's series ({})",
+                            path.display(),
+                            crate::compare::table::REQUIRED_COLUMNS.join(", ")
+                        ));
+                    }
                     // `[output].dir` is ignored: every run of a comparison goes under --out.
                     let dir = args.out.join(&model.name);
                     if !scene_dirs.insert(dir.clone()) {

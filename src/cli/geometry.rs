@@ -184,6 +184,9 @@ pub fn geometry(args: &GeometryArgs, out: &mut impl Write) -> Result<(), CliErro
     let walls = scene_walls(&spec, h, reach)
         .unwrap_or_else(|| unreachable!("the centerline was just set"))
         .map_err(CliError::input)?;
+    if let Some(dir) = &args.out {
+        super::output_folder(dir, "--out")?;
+    }
     describe(&walls, h, out).map_err(CliError::failed)?;
     if let Some(dir) = &args.out {
         let domain = [[d.x[0], d.x[1]], [d.y[0], d.y[1]]];

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use super::run_files::{LoggedProgress, RunFiles};
 use super::{Bar, CliError, RunArgs};
 use crate::model::Model;
-use crate::output::{Echo, RunFolder};
+use crate::output::Echo;
 use crate::scene::{default_scene, load_scene, locate_key, parse_resolved_scene};
 use crate::simulation::checkpoint::{self, Checkpoint};
 use crate::simulation::interrupt::exit_status;
@@ -41,12 +41,7 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
         .map_err(|m| CliError::input(locate_key(&loaded, &overrides, "time.dt", m)))?;
 
     // A folder that cannot be made (a file, a read-only parent) is bad input: exit 2.
-    RunFolder::create(&out_dir).map_err(|e| {
-        CliError::input(format!(
-            "{}: cannot create the output folder (--out or [output].dir): {e}",
-            out_dir.display()
-        ))
-    })?;
+    super::output_folder(&out_dir, "--out or [output].dir")?;
     // What the terminal shows goes to log.txt too.
     let files = RunFiles::prepare(&model, &out_dir, echo(args.quiet)).map_err(CliError::failed)?;
     execute(&model, files, args.quiet, |opts, progress| {

@@ -20,6 +20,7 @@ pub fn study(cmd: &StudyCommand) -> Result<u8, CliError> {
         verbose: !args.quiet,
         command,
     };
+    super::output_folder(&opts.out, "--out")?;
     let report = accuracy(&opts).map_err(CliError::failed)?;
     for f in &report.files {
         println!("wrote {}", f.display());

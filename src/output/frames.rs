@@ -9,7 +9,7 @@ use super::fields::{selected_fields, FluidView};
 use super::pvd::PvdSeries;
 use super::vtk::write_rectilinear;
 use super::walls::{curve_data, force_density, FORCE_ARRAYS};
-use super::{FrameClock, RunFolder};
+use super::{naming, FrameClock, RunFolder};
 use crate::grid::Grid;
 use crate::ib::IbSystem;
 use crate::scene::FieldsSpec;
@@ -92,11 +92,13 @@ impl Frames {
     /// Writes the next field frame at time `t`.
     pub fn write_fields(&mut self, t: f64, grid: &Grid, fluid: &FluidView) -> std::io::Result<()> {
         if self.field_series.is_empty() {
-            std::fs::create_dir_all(self.folder.fields_dir())?;
+            let dir = self.folder.fields_dir();
+            std::fs::create_dir_all(&dir).map_err(naming(&dir))?;
         }
         let name = RunFolder::field_frame(self.field_series.len());
         let arrays = selected_fields(grid, fluid, &self.fields);
-        write_rectilinear(&self.folder.root().join(&name), grid, arrays, t)?;
+        let path = self.folder.root().join(&name);
+        write_rectilinear(&path, grid, arrays, t).map_err(naming(&path))?;
         self.field_series.push(t, &name)
     }
 
@@ -109,7 +111,8 @@ impl Frames {
         extra: &[(&str, Vec<f64>)],
     ) -> std::io::Result<()> {
         if self.wall_series.is_empty() {
-            std::fs::create_dir_all(self.folder.walls_dir())?;
+            let dir = self.folder.walls_dir();
+            std::fs::create_dir_all(&dir).map_err(naming(&dir))?;
         }
         let name = RunFolder::wall_frame(self.wall_series.len());
         let scalars: Vec<(&str, &[f64])> = extra.iter().map(|(n, v)| (*n, v.as_slice())).collect();
@@ -124,12 +127,8 @@ impl Frames {
             scalars: &scalars,
             vectors: &vectors,
         };
-        write_curves_at(
-            &self.folder.root().join(&name),
-            &curve_data(ib),
-            &extra,
-            Some(t),
-        )?;
+        let path = self.folder.root().join(&name);
+        write_curves_at(&path, &curve_data(ib), &extra, Some(t)).map_err(naming(&path))?;
         self.wall_series.push(t, &name)
     }
 }

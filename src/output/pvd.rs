@@ -28,7 +28,7 @@ impl PvdSeries {
     /// Adds a file (a path relative to the `.pvd`'s folder) at simulated time `t`.
     pub fn push(&mut self, t: f64, file: &str) -> std::io::Result<()> {
         self.entries.push((t, file.to_string()));
-        super::write_atomic(&self.path, self.render().as_bytes())
+        super::write_atomic(&self.path, self.render().as_bytes()).map_err(super::naming(&self.path))
     }
 
     pub fn path(&self) -> &Path {
@@ -46,7 +46,7 @@ impl PvdSeries {
         if self.entries.is_empty() && !self.path.exists() {
             return Ok(());
         }
-        super::write_atomic(&self.path, self.render().as_bytes())
+        super::write_atomic(&self.path, self.render().as_bytes()).map_err(super::naming(&self.path))
     }
 
     fn render(&self) -> String {

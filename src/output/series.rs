@@ -16,6 +16,8 @@ use std::path::Path;
 /// `writeln!`.
 pub struct SeriesWriter {
     file: File,
+    /// For error messages.
+    path: std::path::PathBuf,
     pending: Vec<u8>,
     /// Bytes in the file: whole rows only (a checkpoint records it).
     written: u64,
@@ -27,9 +29,10 @@ impl SeriesWriter {
         let tmp = super::temporary_name(path);
         let file = File::create(&tmp)
             .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", tmp.display())))?;
-        std::fs::rename(&tmp, path)?;
+        std::fs::rename(&tmp, path).map_err(super::naming(path))?;
         Ok(SeriesWriter {
             file,
+            path: path.to_path_buf(),
             pending: Vec::with_capacity(1024),
             written: 0,
         })
@@ -55,6 +58,7 @@ impl SeriesWriter {
         file.set_len(len).map_err(named)?;
         Ok(SeriesWriter {
             file,
+            path: path.to_path_buf(),
             pending: Vec::with_capacity(1024),
             written: len,
         })
@@ -68,7 +72,9 @@ impl SeriesWriter {
     /// Appends the complete lines gathered so far in one call.
     fn write_complete_lines(&mut self) -> std::io::Result<()> {
         if let Some(end) = self.pending.iter().rposition(|&b| b == b'\n') {
-            self.file.write_all(&self.pending[..=end])?;
+            self.file
+                .write_all(&self.pending[..=end])
+                .map_err(super::naming(&self.path))?;
             self.written += end as u64 + 1;
             self.pending.drain(..=end);
         }
@@ -88,7 +94,7 @@ impl Write for SeriesWriter {
     /// Writes the complete lines; an unfinished row stays in memory until its line break.
     fn flush(&mut self) -> std::io::Result<()> {
         self.write_complete_lines()?;
-        self.file.flush()
+        self.file.flush().map_err(super::naming(&self.path))
     }
 }
 

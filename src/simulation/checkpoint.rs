@@ -10,7 +10,7 @@
 
 use super::recorder::RecorderState;
 use super::step::SimulationState;
-use crate::output::{write_atomic, FrameClock, RunFolder};
+use crate::output::{naming, write_atomic, FrameClock, RunFolder};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -106,9 +106,9 @@ pub fn write(run: &RunFolder, c: &Checkpoint) -> Result<PathBuf, CheckpointError
     bytes.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
     bytes.extend_from_slice(&payload);
     let dir = folder_of(run);
-    std::fs::create_dir_all(&dir)?;
+    std::fs::create_dir_all(&dir).map_err(naming(&dir))?;
     let path = dir.join(file_name(c.step));
-    write_atomic(&path, &bytes)?;
+    write_atomic(&path, &bytes).map_err(naming(&path))?;
     let files = listed(&dir)?;
     for old in files.iter().rev().skip(KEEP) {
         std::fs::remove_file(old)?;

@@ -224,10 +224,12 @@ pub(super) fn write_summary(
     folder: &RunFolder,
     summary: &serde_json::Value,
 ) -> std::io::Result<()> {
+    let path = folder.summary();
     crate::output::write_atomic(
-        &folder.summary(),
+        &path,
         serde_json::to_string_pretty(summary)
             .unwrap_or_default()
             .as_bytes(),
     )
+    .map_err(crate::output::naming(&path))
 }

@@ -75,6 +75,7 @@ pub(super) fn emit_slurm(dir: &Path, args: &SweepArgs, plan: &Plan) -> Result<u8
             dir.display()
         )));
     }
+    super::super::output_folder(dir, "--emit-slurm")?;
     let io = |p: &Path, e: std::io::Error| {
         CliError::failed(format!("cannot write {}: {e}", p.display()))
     };

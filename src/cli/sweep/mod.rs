@@ -164,6 +164,7 @@ fn run_sweep(args: &SweepArgs, plan: &Plan) -> Result<u8, CliError> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(format!("{}-sweep", base.name)));
+    super::output_folder(&out, "--out")?;
     let n = variants.len();
     let jobs = job_count(args.jobs, n);
     if !args.quiet {
@@ -176,12 +177,6 @@ fn run_sweep(args: &SweepArgs, plan: &Plan) -> Result<u8, CliError> {
             out.display()
         );
     }
-    std::fs::create_dir_all(&out).map_err(|e| {
-        CliError::failed(format!(
-            "cannot create the output folder {}: {e}",
-            out.display()
-        ))
-    })?;
 
     let runs: Vec<(&Model, PathBuf)> = models
         .iter()
