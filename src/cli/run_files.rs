@@ -20,6 +20,10 @@ impl RunFiles {
     /// warning when dt exceeds the binding limit, the resolved scene and the regions.
     pub fn prepare(model: &Model, dir: &Path, echo: Echo) -> Result<Self, String> {
         let folder = RunFolder::new(dir);
+        // A reused folder must not mix an earlier run's files with this run's.
+        folder
+            .clear_previous()
+            .map_err(|e| format!("cannot clear the earlier run's files: {e}"))?;
         let log = RunLog::create(&folder.log(), echo).map_err(|e| cannot(&folder.log(), e))?;
         let mut files = RunFiles { folder, log };
         files.say(&format!(

@@ -86,7 +86,7 @@ impl RunFolder {
     }
 
     pub fn plots_dir(&self) -> PathBuf {
-        self.root.join("plots")
+        self.root.join(PLOTS)
     }
 
     /// `plots/<name>.png`.
@@ -111,8 +111,90 @@ impl RunFolder {
     }
 }
 
+/// Whether `name` can name a folder of its own (`out/<name>/`, a sweep's variant): not empty,
+/// no path separator, not `.` or `..`, and no control character (a line break in a folder
+/// name breaks every listing and script that meets it).
+pub fn is_folder_name(name: &str) -> bool {
+    !name.trim().is_empty()
+        && !name.contains(['/', '\\'])
+        && !name.chars().any(char::is_control)
+        && name != "."
+        && name != ".."
+}
+
 const FIELDS: &str = "fields";
 const WALLS: &str = "walls";
+const PLOTS: &str = "plots";
+const CHECKPOINTS: &str = "checkpoints";
+
+/// The files a run writes at the root of its folder.
+const ROOT_FILES: [&str; 9] = [
+    "scene.toml",
+    "series.csv",
+    "summary.json",
+    "log.txt",
+    "regions.vtp",
+    "walls_cycle.vtp",
+    "velocity_profiles.csv",
+    "fields.pvd",
+    "walls.pvd",
+];
+
+impl RunFolder {
+    /// Removes what an earlier run wrote into this folder, so that after a run it holds that
+    /// run's outputs only (no frames of an older, longer run beside a shorter `.pvd`). Only the
+    /// program's own names go: the root files above and their `.tmp` leftovers, numbered frames
+    /// in `fields/` and `walls/`, `step_*.ckpt` in `checkpoints/`, PNGs in `plots/`; a subfolder
+    /// left empty goes too. Anything else (a user's notes, their own subfolders) stays.
+    pub fn clear_previous(&self) -> std::io::Result<()> {
+        for name in ROOT_FILES {
+            remove_if_present(&self.root.join(name))?;
+            remove_if_present(&super::temporary_name(&self.root.join(name)))?;
+        }
+        let frame = |ext: &'static str| {
+            move |name: &str| {
+                name.strip_suffix(ext)
+                    .is_some_and(|stem| stem.len() == 6 && stem.bytes().all(|b| b.is_ascii_digit()))
+            }
+        };
+        self.clear_subfolder(FIELDS, frame(".vtr"))?;
+        self.clear_subfolder(WALLS, frame(".vtp"))?;
+        self.clear_subfolder(CHECKPOINTS, |n| {
+            n.starts_with("step_") && (n.ends_with(".ckpt") || n.ends_with(".ckpt.tmp"))
+        })?;
+        self.clear_subfolder(PLOTS, |n| n.ends_with(".png") || n.ends_with(".png.tmp"))
+    }
+
+    /// Removes the files of `root/sub` whose names `ours` recognises, then the folder if empty.
+    fn clear_subfolder(&self, sub: &str, ours: impl Fn(&str) -> bool) -> std::io::Result<()> {
+        let dir = self.root.join(sub);
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            return Ok(());
+        };
+        for entry in entries {
+            let path = entry?.path();
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            // Recognised by name and a plain file: a folder or link of the user's stays.
+            let plain = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_file());
+            if plain && ours(name) {
+                remove_if_present(&path)?;
+            }
+        }
+        // Fails, harmlessly, when something of the user's is still inside.
+        let _ = std::fs::remove_dir(&dir);
+        Ok(())
+    }
+}
+
+fn remove_if_present(path: &Path) -> std::io::Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(std::io::Error::new(
+            e.kind(),
+            format!("{}: {e}", path.display()),
+        )),
+        _ => Ok(()),
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -133,5 +215,27 @@ mod tests {
         let f = RunFolder::create(dir.path().join("run")).unwrap();
         assert!(f.root().is_dir() && !f.fields_dir().exists());
         assert!(!RunFolder::is_finished_run(f.root()));
+    }
+
+    #[test]
+    fn clearing_removes_only_the_programs_own_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = RunFolder::create(dir.path().join("run")).unwrap();
+        std::fs::create_dir_all(f.fields_dir()).unwrap();
+        std::fs::create_dir_all(f.walls_dir()).unwrap();
+        for p in [
+            f.series(),
+            f.summary(),
+            f.root().join(RunFolder::field_frame(3)),
+        ] {
+            std::fs::write(p, "old").unwrap();
+        }
+        let mine = [f.root().join("notes.txt"), f.walls_dir().join("mine.vtp")];
+        for p in &mine {
+            std::fs::write(p, "keep").unwrap();
+        }
+        f.clear_previous().unwrap();
+        assert!(!f.series().exists() && !f.summary().exists() && !f.fields_dir().exists());
+        assert!(mine.iter().all(|p| p.exists()));
     }
 }
