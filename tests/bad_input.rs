@@ -28,6 +28,11 @@ const SCENES: &[(&str, &str)] = &[
     ("duplicate_key", "invalid TOML: duplicate key"),
     ("duplicate_table", "invalid TOML: duplicate key"),
     ("unknown_key", "unknown key \"viscositty\" in [fluid]"),
+    // A name that would make a folder with a line break in it.
+    (
+        "file_name_newline",
+        ":2:1: name = \"a\\nb\": expected a non-empty name without /, \\ or control characters",
+    ),
     (
         "unknown_section",
         "unknown key \"turbulence\" at the top level",

@@ -239,7 +239,7 @@ pub(super) fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
                 manifest.keys.len()
             )));
         }
-        if v.name.is_empty() || v.name.contains(['/', '\\']) || v.name == "." || v.name == ".." {
+        if !crate::output::folder::is_folder_name(&v.name) {
             return Err(CliError::input(format!(
                 "{}: \"{}\" is not a variant folder name",
                 path.display(),

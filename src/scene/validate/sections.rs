@@ -10,10 +10,10 @@ use crate::scene::*;
 /// `name`: it names the output folder `out/<name>/`, so no path separators.
 pub(super) fn name(scene: &Scene, p: &mut Problems) {
     if let Some(name) = &scene.name {
-        if name.trim().is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+        if !crate::output::folder::is_folder_name(name) {
             p.push(
                 "name",
-                format!("name = {name:?}: expected a non-empty name without / or \\ (it names the output folder out/<name>/)"),
+                format!("name = {name:?}: expected a non-empty name without /, \\ or control characters (it names the output folder out/<name>/)"),
             );
         }
     }
