@@ -1,0 +1,251 @@
+//! Bad input files and paths (the adversarial findings on files): absurd `--set` paths,
+//! special and endless files named as inputs, unusable output paths, stale outputs in a reused
+//! folder, control characters in names, and the wording of messages. Each refusal exits 2 and
+//! names the file, flag or key; none may take more than a moment.
+
+mod common;
+use common::*;
+
+use std::path::Path;
+use std::process::Output;
+use std::time::{Duration, Instant};
+
+const CHANNEL: &str = "cases/flows/channel.toml";
+
+/// Exit 2, no panic, and the error contains every one of `parts`.
+fn assert_refused(what: &str, out: &Output, parts: &[&str]) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
+    assert!(err.starts_with("error: "), "{what}: {err}");
+    for part in parts {
+        assert!(err.contains(part), "{what}: wanted {part:?} in {err}");
+    }
+    assert!(!err.contains("panicked"), "{what}: {err}");
+}
+
+/// Runs the binary and checks it took at most a few seconds.
+fn quick(args: &[&str]) -> Output {
+    let start = Instant::now();
+    let out = ibvessel(args);
+    assert!(
+        start.elapsed() < Duration::from_secs(10),
+        "{args:?} took {:?}",
+        start.elapsed()
+    );
+    out
+}
+
+#[test]
+fn a_deep_or_long_set_path_is_refused_at_once() {
+    let deep = format!("a{}=1", ".a".repeat(15000));
+    let out = quick(&["check", CHANNEL, "--set", &deep]);
+    assert_refused(
+        "deep --set",
+        &out,
+        &["--set a.a.a", "the key path is too long"],
+    );
+    assert!(stderr(&out).len() < 400, "the message is not flooded");
+    let long = format!("{}=1", "k".repeat(2000));
+    let out = quick(&["check", CHANNEL, "--set", &long]);
+    assert_refused("long --set", &out, &["--set kkk", "2000 characters"]);
+    let out = quick(&[
+        "sweep",
+        CHANNEL,
+        "--vary",
+        &format!("{}=1,2", &deep[..deep.len() - 2]),
+    ]);
+    assert_refused(
+        "deep --vary",
+        &out,
+        &["--vary a.a.a", "the key path is too long"],
+    );
+}
+
+#[test]
+fn special_files_are_refused_as_inputs() {
+    let out = quick(&["check", "/dev/zero"]);
+    assert_refused("scene", &out, &["/dev/zero", "not a regular file"]);
+    let out = quick(&[
+        "geometry",
+        "/dev/zero",
+        "--scene",
+        "cases/centerline_s_bend.toml",
+    ]);
+    assert_refused("geometry", &out, &["/dev/zero", "not a regular file"]);
+    let out = quick(&[
+        "check",
+        "cases/centerline_s_bend.toml",
+        "--set",
+        "vessel.centerline=/dev/zero",
+    ]);
+    assert_refused(
+        "centerline",
+        &out,
+        &["vessel.centerline", "/dev/zero", "not a regular file"],
+    );
+    let out = quick(&[
+        "check",
+        "cases/open_pressure.toml",
+        "--set",
+        "inlet.waveform=/dev/zero",
+    ]);
+    assert_refused(
+        "waveform",
+        &out,
+        &["inlet.waveform", "/dev/zero", "not a regular file"],
+    );
+    let out = quick(&["compare", "/dev/zero"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+}
+
+#[test]
+fn a_fifo_as_the_scene_does_not_block() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("scene.toml");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success());
+    if !made {
+        eprintln!("no mkfifo here: skipped");
+        return;
+    }
+    let out = quick(&["check", path(&fifo)]);
+    assert_refused("fifo", &out, &[path(&fifo), "not a regular file"]);
+}
+
+/// Whether `dir` exists with something in it.
+fn left_behind(dir: &Path) -> bool {
+    dir.exists() && std::fs::read_dir(dir).map_or(true, |mut d| d.next().is_some())
+}
+
+#[test]
+fn an_output_path_that_is_a_file_is_refused_naming_the_flag() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("a_file");
+    std::fs::write(&file, "keep me").unwrap();
+    let f = path(&file);
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &[
+                "geometry",
+                "geometry/s_bend.csv",
+                "--scene",
+                "cases/centerline_s_bend.toml",
+                "--out",
+                f,
+            ],
+            "(--out)",
+        ),
+        (
+            &[
+                "sweep",
+                CHANNEL,
+                "--vary",
+                "fluid.viscosity=0.1,0.2",
+                "--out",
+                f,
+            ],
+            "(--out)",
+        ),
+        (
+            &[
+                "sweep",
+                CHANNEL,
+                "--vary",
+                "fluid.viscosity=0.1,0.2",
+                "--emit-slurm",
+                f,
+            ],
+            "(--emit-slurm)",
+        ),
+        (
+            &["compare", "cases/normal_quick.toml", "--out", f],
+            "(--out)",
+        ),
+        (&["study", "accuracy", "--quick", "--out", f], "(--out)"),
+        (
+            &["run", CHANNEL, "--quiet", "--out", f],
+            "(--out or [output].dir)",
+        ),
+    ];
+    for (args, flag) in cases {
+        let out = quick(args);
+        assert_refused(
+            &format!("{args:?}"),
+            &out,
+            &[f, "cannot create the output folder", flag],
+        );
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep me");
+    }
+}
+
+#[test]
+fn compare_refuses_a_scene_without_a_vessel_before_running_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out_dir = tmp.path().join("cmp");
+    let out = quick(&[
+        "compare",
+        CHANNEL,
+        "--set",
+        "time.end=0.01",
+        "--out",
+        path(&out_dir),
+    ]);
+    assert_refused(
+        "compare channel",
+        &out,
+        &[CHANNEL, "the scene has no vessel"],
+    );
+    assert!(!out_dir.exists(), "compare created {}", out_dir.display());
+}
+
+/// Runs the channel for 0.05 s into `dir` with field frames every `every` s.
+fn channel_run(dir: &Path, every: &str) -> Output {
+    let every = format!("output.fields_every={every}");
+    let out = quick(&[
+        "run",
+        CHANNEL,
+        "--quiet",
+        "--set",
+        "time.end=0.05",
+        "--set",
+        &every,
+        "--out",
+        path(dir),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    out
+}
+
+#[test]
+fn a_rerun_leaves_only_its_own_outputs_in_the_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("D");
+    channel_run(&dir, "0.01");
+    let frames = |d: &Path| std::fs::read_dir(d.join("fields")).map_or(0, |r| r.count());
+    assert_eq!(frames(&dir), 6);
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    std::fs::create_dir(dir.join("mine")).unwrap();
+    channel_run(&dir, "0");
+    assert_eq!(frames(&dir), 1, "the earlier run's frames are gone");
+    let pvd = std::fs::read_to_string(dir.join("fields.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 1, "{pvd}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    assert!(dir.join("mine").is_dir() && left_behind(&dir));
+}
+
+#[test]
+fn a_name_with_a_control_character_is_refused() {
+    for name in ["name=\"a\\tb\"", "name=\"run\\u0007\""] {
+        let out = quick(&["check", CHANNEL, "--set", name]);
+        assert_refused(
+            name,
+            &out,
+            &[&format!("--set {name}"), "control characters"],
+        );
+    }
+}
