@@ -249,3 +249,50 @@ fn a_name_with_a_control_character_is_refused() {
         );
     }
 }
+
+#[test]
+fn messages_print_keys_once_and_numbers_compactly() {
+    let cases: [(&str, &[&str], &[&str]); 5] = [
+        (
+            "cases/stenosis_symmetric.toml",
+            &["vessel.bump_center_y=1e300"],
+            &["vessel.bump_length = 4: the bump [1e300, 1e300]"],
+        ),
+        (CHANNEL, &["time.dt=1e-300"], &["time.dt = 1e-300:"]),
+        (
+            CHANNEL,
+            &["fluid.density=-1e300"],
+            &["fluid.density = -1e300:"],
+        ),
+        (CHANNEL, &["domain.x.0=1e300"], &["domain.x = [1e300, 0.5]"]),
+        (
+            CHANNEL,
+            &["domain.cells=[18446744073709551616,4]"],
+            &["found 18446744073709551616, which is too large"],
+        ),
+    ];
+    for (scene, sets, parts) in cases {
+        let mut args = vec!["check", scene];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let out = quick(&args);
+        assert_refused(&format!("{args:?}"), &out, parts);
+        let err = stderr(&out);
+        assert!(
+            !err.contains("vessel.vessel.") && !err.contains("0000000000"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn bench_step_names_the_grid_the_user_typed() {
+    let out = quick(&["bench", "step", "--grid", "100000x400000"]);
+    assert_refused(
+        "bench --grid",
+        &out,
+        &["--grid 100000x400000", "cells in all"],
+    );
+    assert!(!stderr(&out).contains("--set"), "{}", stderr(&out));
+}

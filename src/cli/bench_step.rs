@@ -26,12 +26,27 @@ pub fn bench_step(args: &BenchStepArgs) -> Result<u8, CliError> {
         .clone()
         .unwrap_or_else(|| DEFAULT_BENCH_SCENE.into());
     let mut overrides = args.set.clone();
-    if let Some((nx, ny)) = args.grid {
-        overrides.push(format!("domain.cells=[{nx},{ny}]"));
-    }
+    let grid_set = args
+        .grid
+        .map(|(nx, ny)| format!("domain.cells=[{nx},{ny}]"));
+    overrides.extend(grid_set.clone());
     // No frames: the bench calls `advance` only, but the model should not plan output.
     overrides.push("output.fields=false".into());
-    let loaded = load_scene(Path::new(&scene), &overrides).map_err(CliError::input)?;
+    let loaded = load_scene(Path::new(&scene), &overrides).map_err(|mut e| {
+        // The user typed --grid, not the override it becomes.
+        if let (Some(set), Some((nx, ny))) = (&grid_set, args.grid) {
+            let typed = format!("--set {set}");
+            for d in &mut e.diagnostics {
+                if d.source == typed {
+                    d.source = format!("--grid {nx}x{ny}");
+                }
+                if let Some(hint) = &mut d.hint {
+                    *hint = hint.replace(&typed, &format!("--grid {nx}x{ny}"));
+                }
+            }
+        }
+        CliError::input(e)
+    })?;
     let mut model = Model::from_scene(&loaded).map_err(CliError::input)?;
     // A short end: the timed steps are all the run there is.
     let (warmup, steps) = (args.warmup as usize, args.steps as usize);

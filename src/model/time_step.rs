@@ -119,7 +119,7 @@ pub fn guard(model: &Model, force: bool) -> Result<(), String> {
     match model.binding_dt_limit() {
         Some(l) if model.dt > REFUSE_ABOVE * l.dt => Err(format!(
             "time.dt = {} s is {:.2}× the binding limit {:.4e} s ({}): more than {REFUSE_ABOVE}× is refused; use dt = \"auto\", a smaller dt, or pass --force",
-            model.dt,
+            crate::units::compact(model.dt),
             model.dt / l.dt,
             l.dt,
             l.reason

@@ -23,7 +23,7 @@ pub use shape::{Side, VesselLayout, VesselSpec, WallShape};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum VesselError {
     /// A scene key out of range.
-    #[error("{key} = {value}: {reason}")]
+    #[error("{key} = {}: {reason}", crate::units::compact(*value))]
     InvalidSpec {
         key: String,
         value: f64,

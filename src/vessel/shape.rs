@@ -14,6 +14,7 @@
 //! concentrate at the bump's ends and is spurious. Its full width at half height is 0.45 L.
 
 use super::VesselError;
+use crate::units::compact;
 use serde::{Deserialize, Serialize};
 
 /// Which reference shape the arterial wall has (paper Fig. 8–13).
@@ -295,7 +296,10 @@ impl VesselSpec {
             return Err(invalid(
                 "artery_top_y",
                 self.artery_top_y,
-                format!("must exceed artery_bottom_y = {}", self.artery_bottom_y),
+                format!(
+                    "must exceed artery_bottom_y = {}",
+                    compact(self.artery_bottom_y)
+                ),
             ));
         }
         if self.layout == VesselLayout::Open {
@@ -313,7 +317,7 @@ impl VesselSpec {
                     self.artery_top_y,
                     format!(
                         "must be < domain_length = {}: the upper anchor spans [artery_top_y, domain_length]",
-                        self.domain_length
+                        compact(self.domain_length)
                     ),
                 ));
             }
@@ -372,10 +376,10 @@ impl VesselSpec {
                     self.bump_length,
                     format!(
                         "the bump [{}, {}] must lie within the artery [{}, {}]",
-                        yc - half,
-                        yc + half,
-                        self.artery_bottom_y,
-                        self.artery_top_y
+                        compact(yc - half),
+                        compact(yc + half),
+                        compact(self.artery_bottom_y),
+                        compact(self.artery_top_y)
                     ),
                 ));
             }
@@ -408,7 +412,7 @@ impl VesselSpec {
             return Err(invalid(
                 "domain_half_width",
                 self.domain_half_width,
-                format!("the walls reach |x| = {widest}"),
+                format!("the walls reach |x| = {}", compact(widest)),
             ));
         }
         Ok(())

@@ -175,18 +175,26 @@ fn wrong_value(site: &ErrorSite, rest: &str, found_is_literal: bool) -> Option<D
         None => site.value_entry,
     };
     let path = entry.map(|e| e.path.to_string()).unwrap_or_default();
-    let found = if found_is_literal {
-        quoted(unexpected).map_or(what.clone(), str::to_string)
-    } else {
-        what
+    let expected_text = describe_expected(expected);
+    // An integer of the wrong *type* where an integer is wanted is one past the type's range
+    // (the parser hands a literal beyond i64 over as a u128/i128).
+    let out_of_range =
+        !found_is_literal && what == "an integer" && expected_text.ends_with("integer");
+    let found = match quoted(unexpected) {
+        Some(lit) if out_of_range => {
+            let size = if lit.starts_with('-') {
+                "small"
+            } else {
+                "large"
+            };
+            format!("{lit}, which is too {size}")
+        }
+        Some(lit) if found_is_literal => lit.to_string(),
+        _ => what,
     };
     Some(site.located(
         entry,
-        format!(
-            "{}expected {}, found {found}",
-            prefix(&path),
-            describe_expected(expected)
-        ),
+        format!("{}expected {expected_text}, found {found}", prefix(&path)),
     ))
 }
 

@@ -86,8 +86,9 @@ fn wall(scene: &Scene, p: &mut Problems) {
 fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
     if let Err(crate::vessel::VesselError::InvalidSpec { key, value, reason }) = v.validate() {
         p.push(
-            format!("vessel.{key}"),
-            format!("vessel.{key} = {value}: {reason}"),
+            // The key comes with its `vessel.` prefix.
+            key.clone(),
+            format!("{key} = {}: {reason}", crate::units::compact(value)),
         );
     }
     let d = &scene.domain;

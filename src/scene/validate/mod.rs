@@ -54,6 +54,7 @@ impl Problems {
 
     /// `path = value: expected ...`, the common shape of a range error.
     pub(super) fn range(&mut self, path: &str, value: f64, expected: &str) {
+        let value = crate::units::compact(value);
         self.push(path, format!("{path} = {value}: expected {expected}"));
     }
 

@@ -6,6 +6,7 @@
 use super::boundary::fully_periodic;
 use super::{Problems, MAX_CELLS, MAX_STEPS};
 use crate::scene::*;
+use crate::units::compact;
 
 /// `name`: it names the output folder `out/<name>/`, so no path separators.
 pub(super) fn name(scene: &Scene, p: &mut Problems) {
@@ -39,7 +40,8 @@ pub(super) fn domain(d: &DomainSpec, p: &mut Problems) -> bool {
                 &path,
                 format!(
                     "{path} = [{}, {}]: expected [{axis}0, {axis}1] in cm with {axis}1 > {axis}0",
-                    ext[0], ext[1]
+                    compact(ext[0]),
+                    compact(ext[1])
                 ),
             );
         }
@@ -143,13 +145,21 @@ pub(super) fn time(t: &TimeSpec, p: &mut Problems) {
         if dt.is_finite() && dt > t_end {
             p.push(
                 "time.dt",
-                format!("time.dt = {dt} s exceeds the run's length {t_end} s"),
+                format!(
+                    "time.dt = {} s exceeds the run's length {} s",
+                    compact(dt),
+                    compact(t_end)
+                ),
             );
         }
         if dt.is_finite() && dt > 0.0 && t_end / dt > MAX_STEPS {
             p.push(
                 "time.dt",
-                format!("time.dt = {dt}: {t_end} s would take more than {MAX_STEPS:e} steps"),
+                format!(
+                    "time.dt = {}: {} s would take more than {MAX_STEPS:e} steps",
+                    compact(dt),
+                    compact(t_end)
+                ),
             );
         }
     }
