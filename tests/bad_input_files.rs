@@ -296,3 +296,41 @@ fn bench_step_names_the_grid_the_user_typed() {
     );
     assert!(!stderr(&out).contains("--set"), "{}", stderr(&out));
 }
+
+#[test]
+fn a_huge_set_value_is_named_not_echoed() {
+    let value = format!("fluid.viscosity={}{}", "[".repeat(15000), "]".repeat(14999));
+    let out = quick(&["check", CHANNEL, "--set", &value]);
+    assert_refused(
+        "huge value",
+        &out,
+        &["--set fluid.viscosity=[[[", "invalid value"],
+    );
+    assert!(stderr(&out).len() < 1000, "{} bytes", stderr(&out).len());
+}
+
+#[test]
+fn a_full_disk_mid_run_names_the_file() {
+    // The frame's temporary name points at /dev/full, whose writes fail as on a full disk.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("F");
+    std::fs::create_dir_all(dir.join("fields")).unwrap();
+    std::os::unix::fs::symlink("/dev/full", dir.join("fields/000001.vtr.tmp")).unwrap();
+    let out = quick(&[
+        "run",
+        CHANNEL,
+        "--quiet",
+        "--set",
+        "time.end=0.05",
+        "--set",
+        "output.fields_every=0.01",
+        "--out",
+        path(&dir),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("fields/000001.vtr: No space left on device"),
+        "{err}"
+    );
+}

@@ -31,15 +31,15 @@ pub struct Override {
 
 impl Override {
     pub fn parse(text: &str) -> Result<Override, SceneError> {
-        let source = format!("--set {text}");
+        // Shortened: a huge argument is named, not echoed in full.
+        let source = format!("--set {}", shorten(text));
         let Some((key, value)) = text.split_once('=') else {
             return Err(SceneError::plain(
                 source,
                 "expected KEY=VALUE, e.g. --set fluid.viscosity=0.25",
             ));
         };
-        check_key_size(key)
-            .map_err(|m| SceneError::plain(format!("--set {}", shorten(text)), m))?;
+        check_key_size(key).map_err(|m| SceneError::plain(&source, m))?;
         let path = KeyPath::parse(key.trim()).ok_or_else(|| {
             SceneError::plain(
                 &source,
@@ -85,7 +85,7 @@ pub fn check_key_size(key: &str) -> Result<(), String> {
 
 /// The text cut to its first characters, so a refused huge argument does not flood the terminal.
 pub fn shorten(text: &str) -> String {
-    const SHOWN: usize = 60;
+    const SHOWN: usize = 200;
     match text.char_indices().nth(SHOWN) {
         Some((cut, _)) => format!("{}…", &text[..cut]),
         None => text.to_string(),
