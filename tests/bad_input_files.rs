@@ -334,3 +334,24 @@ fn a_full_disk_mid_run_names_the_file() {
         "{err}"
     );
 }
+
+#[test]
+fn an_existing_read_only_output_folder_is_refused_before_running() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("read_only");
+    std::fs::create_dir(&dir).unwrap();
+    let mut perms = std::fs::metadata(&dir).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perms, 0o555);
+    std::fs::set_permissions(&dir, perms).unwrap();
+    // Root writes into read-only folders anyway; then there is nothing to test.
+    if std::fs::write(dir.join("probe"), "").is_ok() {
+        eprintln!("running as a user who writes into read-only folders: skipped");
+        return;
+    }
+    let out = quick(&["run", CHANNEL, "--quiet", "--out", path(&dir)]);
+    assert_refused(
+        "read-only",
+        &out,
+        &[path(&dir), "cannot write into the output folder"],
+    );
+}
