@@ -89,6 +89,11 @@ impl RunFolder {
         self.root.join(PLOTS)
     }
 
+    /// `checkpoints/step_NNNNNNNNN.ckpt` (`crate::simulation::checkpoint`).
+    pub fn checkpoints_dir(&self) -> PathBuf {
+        self.root.join(CHECKPOINTS)
+    }
+
     /// `plots/<name>.png`.
     pub fn plot(&self, name: &str) -> PathBuf {
         self.plots_dir().join(format!("{name}.png"))
@@ -127,29 +132,27 @@ const WALLS: &str = "walls";
 const PLOTS: &str = "plots";
 const CHECKPOINTS: &str = "checkpoints";
 
-/// The files a run writes at the root of its folder.
-const ROOT_FILES: [&str; 9] = [
-    "scene.toml",
-    "series.csv",
-    "summary.json",
-    "log.txt",
-    "regions.vtp",
-    "walls_cycle.vtp",
-    "velocity_profiles.csv",
-    "fields.pvd",
-    "walls.pvd",
-];
-
 impl RunFolder {
     /// Removes what an earlier run wrote into this folder, so that after a run it holds that
     /// run's outputs only (no frames of an older, longer run beside a shorter `.pvd`). Only the
-    /// program's own names go: the root files above and their `.tmp` leftovers, numbered frames
+    /// program's own names go: the files at the root listed here and their `.tmp` leftovers, numbered frames
     /// in `fields/` and `walls/`, `step_*.ckpt` in `checkpoints/`, PNGs in `plots/`; a subfolder
     /// left empty goes too. Anything else (a user's notes, their own subfolders) stays.
     pub fn clear_previous(&self) -> std::io::Result<()> {
-        for name in ROOT_FILES {
-            remove_if_present(&self.root.join(name))?;
-            remove_if_present(&super::temporary_name(&self.root.join(name)))?;
+        let root_files = [
+            self.scene(),
+            self.series(),
+            self.summary(),
+            self.log(),
+            self.regions(),
+            self.walls_cycle(),
+            self.velocity_profiles(),
+            self.fields_pvd(),
+            self.walls_pvd(),
+        ];
+        for path in root_files {
+            remove_if_present(&super::temporary_name(&path))?;
+            remove_if_present(&path)?;
         }
         let frame = |ext: &'static str| {
             move |name: &str| {
@@ -188,10 +191,7 @@ impl RunFolder {
 
 fn remove_if_present(path: &Path) -> std::io::Result<()> {
     match std::fs::remove_file(path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(std::io::Error::new(
-            e.kind(),
-            format!("{}: {e}", path.display()),
-        )),
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(super::naming(path)(e)),
         _ => Ok(()),
     }
 }

@@ -78,7 +78,7 @@ impl CheckpointError {
 
 /// `OUT/checkpoints/`.
 pub fn folder_of(run: &RunFolder) -> PathBuf {
-    run.root().join("checkpoints")
+    run.checkpoints_dir()
 }
 
 fn file_name(step: usize) -> String {
