@@ -20,6 +20,10 @@ impl RunFiles {
     /// warning when dt exceeds the binding limit, the resolved scene and the regions.
     pub fn prepare(model: &Model, dir: &Path, echo: Echo) -> Result<Self, String> {
         let folder = RunFolder::new(dir);
+        // A reused folder must not mix an earlier run's files with this run's.
+        folder
+            .clear_previous()
+            .map_err(|e| format!("cannot clear the earlier run's files: {e}"))?;
         let log = RunLog::create(&folder.log(), echo).map_err(|e| cannot(&folder.log(), e))?;
         let mut files = RunFiles { folder, log };
         files.say(&format!(
@@ -104,7 +108,7 @@ impl RunFiles {
             return;
         }
         let _ = self.plots(model);
-        let summary = std::fs::read_to_string(self.folder.summary())
+        let summary = crate::input_file::read_text(self.folder.summary())
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
         if let Some(summary) = summary {
