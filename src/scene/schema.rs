@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 mod boundary;
+pub mod exact_array;
 mod immersed;
 mod output;
 mod solver;
@@ -93,10 +94,13 @@ pub struct Scene {
 #[serde(deny_unknown_fields)]
 pub struct DomainSpec {
     /// `[x0, x1]` in cm.
+    #[serde(deserialize_with = "exact_array::array")]
     pub x: [f64; 2],
     /// `[y0, y1]` in cm.
+    #[serde(deserialize_with = "exact_array::array")]
     pub y: [f64; 2],
     /// `[nx, ny]` cells.
+    #[serde(deserialize_with = "exact_array::array")]
     pub cells: [usize; 2],
 }
 
@@ -180,6 +184,7 @@ pub struct TimeSpec {
 #[serde(deny_unknown_fields)]
 pub struct BodyForceSpec {
     /// `[fx, fy]` in dyn/cm³.
+    #[serde(deserialize_with = "exact_array::array")]
     pub value: [f64; 2],
     /// Hz; 0 for a steady force.
     #[serde(default)]

@@ -143,7 +143,10 @@ pub struct RegionSpec {
     #[serde(default = "d_probe_clearance")]
     pub probe_clearance: f64,
     /// |x| range of the two Ω_ex rectangles.
-    #[serde(default = "d_probe_ex_x")]
+    #[serde(
+        default = "d_probe_ex_x",
+        deserialize_with = "crate::scene::exact_array::array"
+    )]
     pub probe_ex_x: [f64; 2],
     /// Smallest gap between Ω_ex and the reference wall (cm), room for the outward excursion.
     #[serde(default = "d_probe_ex_clearance")]
@@ -170,6 +173,11 @@ impl RegionSpec {
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(region_error(key, v, "must be finite and > 0"));
+            }
+        }
+        for v in self.probe_ex_x {
+            if !v.is_finite() {
+                return Err(region_error("probe_ex_x", v, "must be finite"));
             }
         }
         Ok(())

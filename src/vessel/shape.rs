@@ -182,7 +182,7 @@ pub struct VesselSpec {
     #[serde(default)]
     pub centerline_radius: Option<f64>,
     /// Radius along the centerline as [arclength fraction, radius in cm] pairs.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::scene::exact_array::arrays")]
     pub centerline_radius_table: Option<Vec<[f64; 2]>>,
 }
 

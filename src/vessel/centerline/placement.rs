@@ -15,7 +15,7 @@ fn one() -> f64 {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Placement {
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::scene::exact_array::array")]
     pub translate: [f64; 2],
     /// Degrees, anticlockwise.
     #[serde(default)]
