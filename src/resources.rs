@@ -20,6 +20,22 @@ pub fn estimate_bytes(nx: usize, ny: usize) -> f64 {
     (nx as f64) * (ny as f64) * FIELDS_PER_CELL * MULTIGRID_FACTOR * 8.0
 }
 
+/// Bytes per immersed-boundary point: positions, targets, forces, velocities, the kernel
+/// stencils and the stiff scheme's work arrays. Measured with `/usr/bin/time -f %M` on a ring of
+/// 10⁵ points (ds = h/2500) in a 32×32 box run for 3 steps: 1.0 KB per point under `midpoint`,
+/// 2.5 KB with mass under `stiff`; the larger is taken.
+const BYTES_PER_POINT: f64 = 2500.0;
+
+/// Bytes a run of `model` needs, about: its grid and its immersed points.
+pub fn estimate_model_bytes(model: &Model) -> f64 {
+    estimate_bytes(model.grid.nx, model.grid.ny) + points(model) as f64 * BYTES_PER_POINT
+}
+
+/// Immersed points of the model, all curves.
+fn points(model: &Model) -> usize {
+    model.structures.curves.iter().map(|c| c.len()).sum()
+}
+
 /// `MemAvailable` of /proc/meminfo in bytes; `None` where there is no such file.
 pub fn available_bytes() -> Option<f64> {
     let info = std::fs::read_to_string("/proc/meminfo").ok()?;
@@ -28,15 +44,30 @@ pub fn available_bytes() -> Option<f64> {
     Some(kib * 1024.0)
 }
 
-/// `Err` with the numbers and the key to change when `needed` exceeds `available`.
-pub fn fits(origin: &str, cells: [usize; 2], needed: f64, available: f64) -> Result<(), String> {
+/// `Err` with the numbers and the key to change when `needed` (for the grid of `cells` and
+/// `points` immersed points) exceeds `available`.
+pub fn fits(
+    origin: &str,
+    cells: [usize; 2],
+    points: usize,
+    needed: f64,
+    available: f64,
+) -> Result<(), String> {
     if needed <= available {
         return Ok(());
     }
     let gb = 1e-9;
+    let (walls, fewer) = if points > 0 {
+        (
+            format!(" + {points} wall points × {:.1} KB", BYTES_PER_POINT * 1e-3),
+            " or wall points (a larger ds),",
+        )
+    } else {
+        (String::new(), "")
+    };
     Err(format!(
-        "{origin}: domain.cells = [{}, {}] needs about {:.1} GB of memory ({} cells × {:.0} values × 8 B), \
-         more than the {:.1} GB available (MemAvailable): use fewer cells (domain.cells) or pass --force",
+        "{origin}: domain.cells = [{}, {}] needs about {:.1} GB of memory ({} cells × {:.0} values × 8 B{walls}), \
+         more than the {:.1} GB available (MemAvailable): use fewer cells (domain.cells){fewer} or pass --force",
         cells[0],
         cells[1],
         needed * gb,
@@ -54,7 +85,8 @@ pub fn guard(model: &Model, out_dir: &Path, force: bool) -> Result<(), String> {
     }
     let (nx, ny) = (model.grid.nx, model.grid.ny);
     if let Some(available) = available_bytes() {
-        fits(&model.origin, [nx, ny], estimate_bytes(nx, ny), available)?;
+        let needed = estimate_model_bytes(model);
+        fits(&model.origin, [nx, ny], points(model), needed, available)?;
     }
     if let Some(free) = free_disk_bytes(out_dir) {
         disk_fits(&model.origin, &OutputEstimate::of(model), free, out_dir)?;
@@ -100,7 +132,7 @@ impl OutputEstimate {
             .filter(|(name, _)| plan.fields.wants(name))
             .map(|(_, n)| n)
             .sum();
-        let points: usize = model.structures.curves.iter().map(|c| c.len()).sum();
+        let points = points(model);
         let rows = (model.steps / plan.series_every.max(1) + 2) as f64;
         let checkpoints = if plan.checkpoint_every > 0.0 {
             2.0
@@ -166,7 +198,7 @@ mod tests {
     fn a_grid_larger_than_memory_is_refused_with_the_numbers() {
         let needed = estimate_bytes(4096, 16384);
         assert!(needed > 30e9, "{needed}");
-        let e = fits("s.toml", [4096, 16384], needed, 8e9).unwrap_err();
+        let e = fits("s.toml", [4096, 16384], 0, needed, 8e9).unwrap_err();
         assert!(
             e.starts_with("s.toml: domain.cells = [4096, 16384] needs about 31.6 GB"),
             "{e}"
@@ -175,7 +207,9 @@ mod tests {
             e.contains("8.0 GB available") && e.contains("--force"),
             "{e}"
         );
-        assert!(fits("s.toml", [32, 128], estimate_bytes(32, 128), 8e9).is_ok());
+        assert!(fits("s.toml", [32, 128], 0, estimate_bytes(32, 128), 8e9).is_ok());
+        let e = fits("s.toml", [32, 32], 4_000_000, 1e10, 8e9).unwrap_err();
+        assert!(e.contains("+ 4000000 wall points × 2.5 KB"), "{e}");
     }
 
     #[test]

@@ -50,6 +50,20 @@ impl WomersleyInlet {
         mu: f64,
         k_max: usize,
     ) -> Result<Self, ParameterError> {
+        // A spline through n samples resolves at most n/2 harmonics (Nyquist); more only cost
+        // time (each mode is a quadrature over the whole waveform).
+        let resolved = flow.times().len() / 2;
+        if k_max > resolved {
+            return Err(ParameterError {
+                name: "inlet.harmonics".into(),
+                value: k_max as f64,
+                reason: format!(
+                    "more than the {resolved} harmonics the {} samples of {} resolve (half their number)",
+                    flow.times().len(),
+                    flow.source()
+                ),
+            });
+        }
         Self::from_modes(flow.fourier(k_max), flow.period(), half_width, rho, mu)
     }
 

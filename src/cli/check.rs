@@ -28,7 +28,7 @@ pub fn check(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
 /// What a run of `model` would take: memory, and output written to `out_dir`.
 fn describe_resources(model: &Model, out_dir: &std::path::Path) -> String {
     let gb = 1e-9;
-    let memory = crate::resources::estimate_bytes(model.grid.nx, model.grid.ny);
+    let memory = crate::resources::estimate_model_bytes(model);
     let e = crate::resources::OutputEstimate::of(model);
     let free = crate::resources::free_disk_bytes(out_dir)
         .map_or(String::new(), |f| format!(" of {:.1} GB free", f * gb));

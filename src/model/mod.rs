@@ -130,12 +130,16 @@ impl Model {
         match scene.time.dt {
             TimeStep::Fixed(dt) => {
                 let mut model = Self::assemble(loaded, dt)?;
+                time_step::limits_are_numbers(&model)
+                    .map_err(|(key, e)| resolve_error(origin, &key, e))?;
                 model.dt_choice = time_step::fixed_choice(&model);
                 Ok(model)
             }
             TimeStep::Auto => {
                 // The limits `dt = "auto"` scales do not depend on dt: any provisional step.
                 let provisional = Self::assemble(loaded, t_end(&scene.time).unwrap_or(1.0))?;
+                time_step::limits_are_numbers(&provisional)
+                    .map_err(|(key, e)| resolve_error(origin, &key, e))?;
                 let choice = time_step::choose_auto(&provisional)
                     .map_err(|e| resolve_error(origin, "time.dt", e))?;
                 let mut model = Self::assemble(loaded, choice.dt)?;

@@ -95,6 +95,32 @@ pub fn choose_auto(provisional: &Model) -> Result<DtChoice, String> {
     })
 }
 
+/// `Err((effect, message))` when an effect's time-step limit is not a positive number (NaN
+/// from a degenerate input the validation missed): such a limit would neither bind nor be
+/// printed meaningfully, so the scene is refused rather than run unguarded.
+pub fn limits_are_numbers(model: &Model) -> Result<(), (String, String)> {
+    let limits = model
+        .effects
+        .iter()
+        .filter_map(|e| e.dt_limit(model).map(|l| (e.label(), l)));
+    for (label, l) in limits.chain(
+        combined_limits(&model.effects)
+            .into_iter()
+            .map(|l| ("wall force".to_string(), l)),
+    ) {
+        if l.dt.is_nan() || l.dt <= 0.0 {
+            return Err((
+                label,
+                format!(
+                    "the time-step limit is dt ≤ {} s ({}): not a positive number, so some scene value is degenerate (a zero-size curve, a zero or non-finite coefficient)",
+                    l.dt, l.reason
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The choice of a fixed step: the binding limit beside it.
 pub fn fixed_choice(model: &Model) -> DtChoice {
     DtChoice {

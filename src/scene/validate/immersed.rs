@@ -4,7 +4,7 @@
 //! plain sections because these checks read several sections at once and build a centerline
 //! vessel's walls to surface its file's errors as scene errors.
 
-use super::Problems;
+use super::{curves, Problems};
 use crate::scene::*;
 
 /// `[ib]`: a positive penalty stiffness and stretch bound.
@@ -54,6 +54,9 @@ fn structures(scene: &Scene, p: &mut Problems) {
             s.rest_ratio,
             "(rest length / reference spacing)",
         );
+        if let Some(h) = curves::mesh_width(&scene.domain) {
+            curves::structure(k, s, h, p);
+        }
     }
 }
 
@@ -72,6 +75,7 @@ fn wall(scene: &Scene, p: &mut Problems) {
             w.reservoir_stiffness,
             "in dyn/cm³",
         );
+        preload(scene, w, p);
     }
     if scene.wall.is_some() && scene.vessel.is_none() {
         p.push(
@@ -81,15 +85,45 @@ fn wall(scene: &Scene, p: &mut Problems) {
     }
 }
 
+/// The largest initial transmural pressure accepted (mmHg): ten times a systolic pressure.
+const MAX_INITIAL_PRESSURE_MMHG: f64 = 1000.0;
+
+/// `wall.initial_pressure` and `wall.preload_taper` (docs/model.md A7): a finite pressure,
+/// and a taper no longer than the domain (a longer one never reaches the full preload).
+fn preload(scene: &Scene, w: &WallSpec, p: &mut Problems) {
+    let pressure = w.initial_pressure;
+    if !(pressure.is_finite() && pressure.abs() <= MAX_INITIAL_PRESSURE_MMHG) {
+        p.range(
+            "wall.initial_pressure",
+            pressure,
+            &format!("a finite value in mmHg, at most {MAX_INITIAL_PRESSURE_MMHG} in size"),
+        );
+    }
+    let longest = scene
+        .vessel
+        .as_ref()
+        .map_or(f64::INFINITY, |v| v.domain_length);
+    let taper = w.preload_taper;
+    if !(taper.is_finite() && taper >= 0.0 && taper <= longest) {
+        p.range(
+            "wall.preload_taper",
+            taper,
+            &format!("a length in cm in [0, {longest}] (the vessel's domain length)"),
+        );
+    }
+}
+
 /// `[vessel]`: a sound spec laid out for the scene's domain (then its centerline walls), and
 /// a periodic y boundary unless the layout is open.
 fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
+    // The spec's keys come back as `vessel.KEY` already.
     if let Err(crate::vessel::VesselError::InvalidSpec { key, value, reason }) = v.validate() {
-        p.push(
-            format!("vessel.{key}"),
-            format!("vessel.{key} = {value}: {reason}"),
-        );
+        p.push(&key, format!("{key} = {}: {reason}", super::number(value)));
     }
+    // Each wall runs about the domain's length (through the wrap, or inlet to outlet). A
+    // centerline vessel is built below: not with a spacing that would never finish.
+    let spacing_ok = curves::mesh_width(&scene.domain)
+        .is_some_and(|h| curves::spacing("vessel.ds", v.ds, h, 2.0 * v.domain_length, p));
     let d = &scene.domain;
     let (w, l) = (v.domain_half_width, v.domain_length);
     let fits = (d.x[0] + w).abs() < 1e-9
@@ -104,7 +138,7 @@ fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
                 -w, w, l, d.x[0], d.x[1], d.y[0], d.y[1]
             ),
         );
-    } else {
+    } else if spacing_ok {
         centerline(scene, v, p);
     }
     let open = v.layout == crate::vessel::VesselLayout::Open;
@@ -118,6 +152,14 @@ fn driving(scene: &Scene, p: &mut Problems) {
     if let Some(dr) = &scene.driving {
         p.positive("driving.alpha", dr.alpha, "in g/(cm³·s)");
         p.finite("driving.velocity_scale", dr.velocity_scale, "");
+        if let DesiredVelocity::Womersley {
+            amplitude,
+            frequency,
+        } = dr.desired
+        {
+            p.finite("driving.desired.amplitude", amplitude, "in dyn/cm³");
+            p.positive("driving.desired.frequency", frequency, "in Hz");
+        }
         if scene.vessel.is_none() {
             p.push(
                 "driving",

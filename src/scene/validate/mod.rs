@@ -10,6 +10,7 @@
 //! (the open vessel's `[inlet]`, `[[outlets]]`, `[exterior]`).
 
 mod boundary;
+pub mod curves;
 mod immersed;
 mod open;
 mod sections;
@@ -54,7 +55,10 @@ impl Problems {
 
     /// `path = value: expected ...`, the common shape of a range error.
     pub(super) fn range(&mut self, path: &str, value: f64, expected: &str) {
-        self.push(path, format!("{path} = {value}: expected {expected}"));
+        self.push(
+            path,
+            format!("{path} = {}: expected {expected}", number(value)),
+        );
     }
 
     pub(super) fn positive(&mut self, path: &str, value: f64, unit: &str) {
@@ -73,6 +77,17 @@ impl Problems {
         if !value.is_finite() {
             self.range(path, value, &format!("a finite value {unit}"));
         }
+    }
+}
+
+/// A value as a message shows it: plain where that is short, in exponent form when very large
+/// or small (`1e300`, not three hundred digits; `5e-324`, not three hundred zeros).
+pub fn number(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 

@@ -84,8 +84,19 @@ pub(super) fn domain(d: &DomainSpec, p: &mut Problems) -> bool {
     true
 }
 
+/// The densities accepted (g/cm³): from a thin gas to beyond the densest metal. The solver
+/// divides by ρ, so a subnormal density gives infinite accelerations, not a fluid.
+pub const DENSITY_RANGE: [f64; 2] = [1e-6, 1e3];
+
 pub(super) fn fluid(f: &FluidSpec, p: &mut Problems) {
-    p.positive("fluid.density", f.density, "in g/cm³ (blood: 1.05)");
+    let [lo, hi] = DENSITY_RANGE;
+    if !(f.density.is_finite() && (lo..=hi).contains(&f.density)) {
+        p.range(
+            "fluid.density",
+            f.density,
+            &format!("a value in [{lo:e}, {hi:e}] g/cm³ (blood: 1.05)"),
+        );
+    }
     if !(f.viscosity.is_finite() && f.viscosity >= 0.0) {
         p.range(
             "fluid.viscosity",
@@ -201,16 +212,40 @@ pub(super) fn exact(scene: &Scene, p: &mut Problems) {
     }
 }
 
+/// Most multigrid cycles per solve: the slowest factor measured is 0.58 per cycle
+/// (docs/multigrid.md), which reaches 1e-14 in 60 cycles; a solve that has not converged in
+/// 1000 never will, and a step of more cycles cannot be interrupted (signals are honoured
+/// between steps).
+pub const MAX_SOLVER_CYCLES: usize = 1000;
+/// Most smoothing sweeps before (or after) a coarse-grid correction: red-black Gauss–Seidel
+/// damps the high modes by about ¼ per sweep, so 20 sweeps take them down 1e-12, below any
+/// tolerance; more only repeat work the coarse grid must do.
+pub const MAX_SWEEPS: usize = 20;
+
 pub(super) fn solver(scene: &Scene, p: &mut Problems) {
     let s = &scene.solver;
     if !(s.tolerance > 0.0 && s.tolerance < 1.0) {
         p.range("solver.tolerance", s.tolerance, "a value in (0, 1)");
     }
-    if s.max_cycles == 0 {
+    if s.max_cycles == 0 || s.max_cycles > MAX_SOLVER_CYCLES {
         p.push(
             "solver.max_cycles",
-            "solver.max_cycles = 0: expected at least 1 cycle",
+            format!(
+                "solver.max_cycles = {}: expected 1 to {MAX_SOLVER_CYCLES} cycles",
+                s.max_cycles
+            ),
         );
+    }
+    for (key, n) in [
+        ("solver.pre_sweeps", s.pre_sweeps),
+        ("solver.post_sweeps", s.post_sweeps),
+    ] {
+        if n > MAX_SWEEPS {
+            p.push(
+                key,
+                format!("{key} = {n}: expected at most {MAX_SWEEPS} sweeps"),
+            );
+        }
     }
     if s.pre_sweeps + s.post_sweeps == 0 {
         p.push(

@@ -1,0 +1,291 @@
+//! Values in range (issue 17, second round): spacings and iteration counts that would hang or
+//! exhaust memory, NaN and out-of-range numbers, degenerate curves, over-long arrays, waveform
+//! units, exact solutions that do not fit the scene and keys that do not apply. Each must be
+//! refused by `check` with exit 2, naming the key, in well under a second.
+
+mod common;
+use common::*;
+
+use std::time::{Duration, Instant};
+
+/// A 32×32 periodic box with a ring (the adversarial tester's `struct.toml`).
+const RING: &str = r#"name = "ring_box"
+[domain]
+x = [0.0, 1.0]
+y = [0.0, 1.0]
+cells = [32, 32]
+[fluid]
+density = 1.0
+viscosity = 0.1
+[time]
+dt = 1e-4
+end = 0.002
+[body_force]
+value = [10.0, 0.0]
+[[structures]]
+name = "ring"
+shape = { kind = "circle", center = [0.5, 0.5], radius = 0.2 }
+stiffness = 1e3
+tension = 10.0
+bending = 0.01
+"#;
+
+/// The ring scene written to a temporary folder (kept alive by the returned guard).
+fn ring_scene() -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("ring.toml");
+    std::fs::write(&file, RING).unwrap();
+    let file = path(&file).to_string();
+    (dir, file)
+}
+
+/// `check SCENE --set …` exits 2 within two seconds, naming `names` first and saying
+/// `problem`.
+fn refused(scene: &str, sets: &[&str], names: &str, problem: &str) {
+    let mut args = vec!["check", scene];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let start = Instant::now();
+    let out = ibvessel(&args);
+    let err = stderr(&out);
+    assert!(
+        start.elapsed() < Duration::from_secs(2),
+        "{args:?} took {:?}",
+        start.elapsed()
+    );
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(
+        err.starts_with(&format!("error: {names}")),
+        "{args:?}: wanted the error to name {names:?} first, got {err}"
+    );
+    assert!(
+        err.contains(problem),
+        "{args:?}: wanted {problem:?} in {err}"
+    );
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+}
+
+/// `check SCENE --set …` succeeds; its stdout and stderr.
+fn accepted(scene: &str, sets: &[&str]) -> (String, String) {
+    let mut args = vec!["check", scene];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let out = ibvessel(&args);
+    assert_eq!(out.status.code(), Some(0), "{args:?}: {}", stderr(&out));
+    (stdout(&out), stderr(&out))
+}
+
+#[test]
+fn a_tiny_wall_spacing_is_refused_before_anything_is_built() {
+    let (_dir, ring) = ring_scene();
+    refused(
+        &ring,
+        &["structures.0.ds=1e-9"],
+        "--set structures.0.ds=1e-9",
+        "structures.0.ds = 1e-9 cm is below h/100",
+    );
+    for scene in ["cases/normal_quick.toml", "cases/centerline_s_bend.toml"] {
+        for ds in ["1e-7", "1e-6"] {
+            let set = format!("vessel.ds={ds}");
+            refused(scene, &[&set], &format!("--set {set}"), "is below h/100");
+        }
+    }
+    // A huge curve at the default spacing: too many points.
+    refused(
+        &ring,
+        &["structures.0.shape.radius=1e10"],
+        &ring,
+        "points on a curve 6.283185307179586e10 cm long: expected at most 1e7",
+    );
+    // h/50 is fine (a resolution study may want it).
+    accepted(&ring, &["structures.0.ds=6.25e-4", "time.dt=1e-8"]);
+}
+
+#[test]
+fn wall_points_count_in_the_memory_estimate() {
+    let (_dir, ring) = ring_scene();
+    // 4000 points at ds = h/100: 10 MB of points beside the 32×32 grid's 0.5 MB.
+    let (out, _) = accepted(&ring, &["structures.0.ds=3.125e-4", "time.dt=1e-9"]);
+    let line = out.lines().find(|l| l.starts_with("resources:")).unwrap();
+    assert!(line.contains("memory ≈ 0.01 GB"), "{line}");
+}
+
+#[test]
+fn iteration_counts_have_upper_bounds() {
+    let channel = "cases/flows/channel.toml";
+    refused(
+        channel,
+        &["solver.pre_sweeps=1000000000"],
+        "--set solver.pre_sweeps=1000000000",
+        "expected at most 20 sweeps",
+    );
+    refused(
+        channel,
+        &["solver.post_sweeps=21"],
+        "--set solver.post_sweeps=21",
+        "expected at most 20 sweeps",
+    );
+    refused(
+        channel,
+        &["solver.max_cycles=1001"],
+        "--set solver.max_cycles=1001",
+        "expected 1 to 1000 cycles",
+    );
+    accepted(channel, &["solver.max_cycles=1000", "solver.pre_sweeps=20"]);
+    let open = "cases/open_windkessel.toml";
+    let base = ["domain.cells=[32,96]", "inlet.profile=womersley"];
+    refused(
+        open,
+        &[base[0], base[1], "inlet.harmonics=10000000"],
+        open,
+        "inlet.harmonics = 10000000: more than the 100 harmonics the 200 samples of cases/data/aorta_velocity.csv resolve",
+    );
+    accepted(open, &[base[0], base[1], "inlet.harmonics=100"]);
+}
+
+#[test]
+fn nan_and_out_of_range_values_are_refused() {
+    let normal = "cases/normal_quick.toml";
+    for v in ["nan", "inf", "1e9"] {
+        let set = format!("wall.initial_pressure={v}");
+        refused(
+            normal,
+            &[&set],
+            &format!("--set {set}"),
+            "wall.initial_pressure = ",
+        );
+    }
+    for v in ["nan", "-1", "1e300"] {
+        let set = format!("wall.preload_taper={v}");
+        refused(
+            normal,
+            &[&set],
+            &format!("--set {set}"),
+            "expected a length in cm in [0, 16]",
+        );
+    }
+    refused(
+        normal,
+        &["wall.preload_taper=1e300"],
+        "--set wall.preload_taper=1e300",
+        "wall.preload_taper = 1e300:",
+    );
+    refused(
+        normal,
+        &["fluid.density=5e-324"],
+        "--set fluid.density=5e-324",
+        "fluid.density = 5e-324: expected a value in [1e-6, 1e3] g/cm³",
+    );
+    refused(
+        normal,
+        &["regions.probe_ex_x=[1.0,nan]"],
+        normal,
+        "regions.probe_ex_x = NaN: must be finite",
+    );
+    let driven = "cases/womersley_driven.toml";
+    for (desired, problem) in [
+        (
+            "amplitude=nan,frequency=1",
+            "driving.desired.amplitude = NaN",
+        ),
+        ("amplitude=1,frequency=-1", "driving.desired.frequency = -1"),
+        ("amplitude=1,frequency=0", "driving.desired.frequency = 0"),
+    ] {
+        let set = format!("driving.desired={{kind=\"womersley\",{desired}}}");
+        refused(driven, &[&set], &format!("--set {set}"), problem);
+    }
+    let (_dir, ring) = ring_scene();
+    refused(
+        &ring,
+        &["structures.0.shape.center=[0.5,nan]"],
+        "--set structures.0.shape.center=[0.5,nan]",
+        "structures.0.shape.center.1 = NaN",
+    );
+}
+
+#[test]
+fn degenerate_curves_are_refused() {
+    let (_dir, ring) = ring_scene();
+    refused(
+        &ring,
+        &["structures.0.shape.radius=1e-300"],
+        &ring,
+        "structures.0.shape: the curve is 2e-300 cm across, smaller than one grid cell",
+    );
+    let set = r#"structures.0.shape={kind="polyline",points=[[0.5,0.5],[0.5,0.5]]}"#;
+    refused(
+        &ring,
+        &[set],
+        &format!("--set {set}"),
+        "structures.0.shape: the curve has length 0 cm",
+    );
+    let set = r#"structures.0.reference={kind="polyline",points=[[0.3,0.5],[0.7,0.5]]}"#;
+    refused(
+        &ring,
+        &[set],
+        &format!("--set {set}"),
+        "structures.0.reference is open but structures.0.shape is closed",
+    );
+    // A reference of another kind, closed like the shape, is resampled and accepted.
+    accepted(
+        &ring,
+        &[r#"structures.0.reference={kind="ellipse",center=[0.5,0.5],a=0.25,b=0.15}"#],
+    );
+}
+
+#[test]
+fn fixed_length_arrays_refuse_extra_elements() {
+    let found3 = "expected an array of length 2, found 3 elements";
+    for (scene, set, key) in [
+        (
+            "cases/flows/channel.toml",
+            "domain.cells=[32,128,4]",
+            "domain.cells",
+        ),
+        (
+            "cases/flows/channel.toml",
+            "domain.x=[-0.5,0.5,9]",
+            "domain.x",
+        ),
+        (
+            "cases/womersley_bodyforce.toml",
+            "body_force.value=[0.0,1.0,5.0]",
+            "body_force.value",
+        ),
+        (
+            "cases/normal_quick.toml",
+            "regions.probe_ex_x=[1.0,1.5,7]",
+            "regions.probe_ex_x",
+        ),
+        (
+            "cases/centerline_s_bend.toml",
+            "vessel.placement.translate=[0,0,5]",
+            "vessel.placement.translate",
+        ),
+        (
+            "cases/centerline_s_bend.toml",
+            "vessel.centerline_radius_table=[[0,0.4,9],[1,0.4]]",
+            "vessel.centerline_radius_table.0",
+        ),
+    ] {
+        refused(
+            scene,
+            &[set],
+            &format!("--set {set}"),
+            &format!("{key}: {found3}"),
+        );
+    }
+    // In the file: the line is named; a text element after the pair is still an extra one.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("arr3.toml");
+    let channel = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/flows/channel.toml");
+    let text = std::fs::read_to_string(channel)
+        .unwrap()
+        .replace("x = [-0.5, 0.5]", "x = [-0.5, 0.5, \"junk\"]");
+    assert!(text.contains("\"junk\""));
+    std::fs::write(&file, text).unwrap();
+    let file = path(&file);
+    refused(file, &[], file, &format!("domain.x: {found3}"));
+}
