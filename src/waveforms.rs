@@ -4,7 +4,7 @@
 //! waveforms shipped in `cases/data/` are also built into the binary, so a scene naming them
 //! (or the embedded default scene) runs from any folder.
 
-use crate::boundary::waveform::Waveform;
+use crate::boundary::waveform::{Quantity, Waveform};
 use std::path::{Path, PathBuf};
 
 /// The shipped waveforms, by file name.
@@ -19,9 +19,10 @@ const BUILTIN: [(&str, &str); 2] = [
     ),
 ];
 
-/// Loads `name` for the scene at `origin` (a path, or `<default>`). Errors name the file and
-/// line (from the waveform parser) or every place that was searched.
-pub fn load(name: &str, origin: &str) -> Result<Waveform, String> {
+/// Loads `name` for the scene at `origin` (a path, or `<default>`) as a `quantity`, in s and
+/// cm/s or mmHg whatever units its header names. Errors name the file and line (from the
+/// waveform parser) or every place that was searched.
+pub fn load(name: &str, origin: &str, quantity: Quantity) -> Result<Waveform, String> {
     let given = Path::new(name);
     let mut tried: Vec<PathBuf> = Vec::new();
     if given.is_absolute() {
@@ -36,13 +37,18 @@ pub fn load(name: &str, origin: &str) -> Result<Waveform, String> {
     }
     for path in &tried {
         if path.is_file() {
-            return Waveform::from_file(path, None).map_err(|e| e.to_string());
+            return Waveform::from_file_as(path, None, Some(quantity)).map_err(|e| e.to_string());
         }
     }
     let file_name = given.file_name().and_then(|f| f.to_str()).unwrap_or("");
     if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == file_name) {
-        return Waveform::parse(text, &format!("<built-in {file_name}>"), None)
-            .map_err(|e| e.to_string());
+        return Waveform::parse_as(
+            text,
+            &format!("<built-in {file_name}>"),
+            None,
+            Some(quantity),
+        )
+        .map_err(|e| e.to_string());
     }
     Err(format!(
         "waveform file {name} not found (looked in {})",
@@ -60,11 +66,16 @@ mod tests {
 
     #[test]
     fn builtin_waveforms_are_found_from_anywhere() {
-        let w = load("nowhere/aorta_velocity.csv", "<default>").unwrap();
+        let w = load(
+            "nowhere/aorta_velocity.csv",
+            "<default>",
+            Quantity::Velocity,
+        )
+        .unwrap();
         assert!((w.max().1 - 100.0).abs() < 5.0);
-        let p = load("aorta_pressure.csv", "/tmp/x.toml").unwrap();
+        let p = load("aorta_pressure.csv", "/tmp/x.toml", Quantity::Pressure).unwrap();
         assert!(p.max().1 > 50.0 && p.min().1 < 40.0);
-        let e = load("missing.csv", "cases/x.toml").unwrap_err();
+        let e = load("missing.csv", "cases/x.toml", Quantity::Velocity).unwrap_err();
         assert!(e.contains("missing.csv") && e.contains("cases"), "{e}");
     }
 }

@@ -289,3 +289,59 @@ fn fixed_length_arrays_refuse_extra_elements() {
     let file = path(&file);
     refused(file, &[], file, &format!("domain.x: {found3}"));
 }
+
+#[test]
+fn waveform_units_are_converted_or_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = |name: &str, text: &str| {
+        let f = dir.path().join(name);
+        std::fs::write(&f, text).unwrap();
+        path(&f).to_string()
+    };
+    let normal = "cases/normal_quick.toml";
+    let ms = csv("ms.csv", "t_ms,velocity_cm_s\n0,1\n250,1\n500,2\n750,1\n");
+    let (out, _) = accepted(normal, &[&format!("driving.inlet_waveform={ms}")]);
+    assert!(!out.contains("warning: "), "a 1 s period in ms: {out}");
+    for (name, header, problem) in [
+        (
+            "p.csv",
+            "pressure_mmhg",
+            "column 2 (`pressure_mmhg`): a pressure unit (mmhg) where a velocity waveform is expected",
+        ),
+        (
+            "f.csv",
+            "velocity_furlong_s",
+            "column 2 (`velocity_furlong_s`): no known velocity unit: expected the header to end in one of _cm_s, _mm_s, _m_s",
+        ),
+    ] {
+        let f = csv(name, &format!("t_s,{header}\n0,1\n0.25,1\n0.5,2\n0.75,1\n"));
+        let set = format!("driving.inlet_waveform={f}");
+        refused(normal, &[&set], normal, &format!("{f}:1: {problem}"));
+    }
+    let v = csv("v.csv", "t_s,velocity_mm_s\n0,1\n0.25,1\n0.5,2\n0.75,1\n");
+    let set = format!("feedback.pressure_waveform={v}");
+    refused(
+        normal,
+        &[&set],
+        normal,
+        "a velocity unit (mm_s) where a pressure waveform is expected",
+    );
+    let min = csv(
+        "min.csv",
+        "t_min,velocity_cm_s\n0,1\n0.25,1\n0.5,2\n0.75,1\n",
+    );
+    let set = format!("driving.inlet_waveform={min}");
+    refused(
+        normal,
+        &[&set],
+        normal,
+        "column 1 (`t_min`): unknown time unit",
+    );
+    // A 2 s waveform beside time.period = 1 s: run, with a warning.
+    let long = csv("long.csv", "t_s,velocity_cm_s\n0,1\n0.5,1\n1,2\n1.5,1\n");
+    let (out, _) = accepted(normal, &[&format!("driving.inlet_waveform={long}")]);
+    assert!(
+        out.contains("the waveform's period is 2 s, time.period is 1 s"),
+        "{out}"
+    );
+}

@@ -29,6 +29,7 @@ pub use params::{
 pub use structures::{combined_limits, StructureEffect, WallForce};
 pub use time_step::DtChoice;
 
+use crate::boundary::waveform::Quantity;
 use crate::error::{Diagnostic, SceneError};
 use crate::fluid::{FluidParams, SolverParams, ViscousTreatment};
 use crate::grid::{BoundaryConditions, Grid, Side};
@@ -371,7 +372,7 @@ fn resolve_waveforms(
 ) -> Result<Waveforms, SceneError> {
     let inlet_waveform = match &scene.driving {
         Some(d) if d.desired == crate::scene::DesiredVelocity::Waveform => Some(
-            crate::waveforms::load(&d.inlet_waveform, origin)
+            crate::waveforms::load(&d.inlet_waveform, origin, Quantity::Velocity)
                 .map_err(|e| resolve_error(origin, "driving.inlet_waveform", e))?
                 .scaled(d.velocity_scale),
         ),
@@ -379,7 +380,7 @@ fn resolve_waveforms(
     };
     let pressure_waveform = match &scene.feedback {
         Some(f) => Some(
-            crate::waveforms::load(&f.pressure_waveform, origin)
+            crate::waveforms::load(&f.pressure_waveform, origin, Quantity::Pressure)
                 .map_err(|e| resolve_error(origin, "feedback.pressure_waveform", e))?
                 .scaled(f.pressure_scale * crate::units::DYN_PER_CM2_PER_MMHG),
         ),

@@ -29,6 +29,27 @@ impl Model {
                 ));
             }
         }
+        out.extend(self.waveform_periods());
         out
+    }
+
+    /// A waveform whose period is not `time.period`: allowed (the waveform repeats on its own
+    /// period), but `cycles` and the per-cycle diagnostics count `time.period`.
+    fn waveform_periods(&self) -> Vec<String> {
+        let waveforms = [&self.inlet_waveform, &self.pressure_waveform];
+        waveforms
+            .into_iter()
+            .flatten()
+            .filter(|w| (w.period() - self.period).abs() > 1e-9 * self.period)
+            .map(|w| {
+                format!(
+                    "warning: {}: the waveform's period is {} s, time.period is {} s: it repeats every {} s, out of step with the cycles counted",
+                    w.source(),
+                    w.period(),
+                    self.period,
+                    w.period()
+                )
+            })
+            .collect()
     }
 }

@@ -3,6 +3,7 @@
 //! (Windkessel fitted if asked) and its state initialised (docs/boundaries.md).
 
 use super::faces::{open_faces, side_axis, OpenFaces};
+use crate::boundary::waveform::Quantity;
 use crate::boundary::{fit_to_waveform, OutletModel, ResistanceOutlet, Waveform, Windkessel};
 use crate::grid::{BoundaryConditions, FaceBc, Grid, Side, SideBc};
 use crate::ib::stability::DtLimit;
@@ -142,7 +143,7 @@ pub fn resolve(
     let inlet_waveform = load_waveform(
         origin,
         "inlet.waveform".into(),
-        &inlet.waveform,
+        (&inlet.waveform, Quantity::Velocity),
         inlet.velocity_scale,
     )?;
     let site = OutletSite {
@@ -168,14 +169,15 @@ pub fn resolve(
     }))
 }
 
-/// A waveform file (relative to the scene's `origin`), scaled; an error names `key`.
+/// A waveform file (relative to the scene's `origin`) read as a quantity, scaled; an error
+/// names `key`.
 fn load_waveform(
     origin: &str,
     key: String,
-    name: &str,
+    (name, quantity): (&str, Quantity),
     factor: f64,
 ) -> Result<Waveform, (String, String)> {
-    crate::waveforms::load(name, origin)
+    crate::waveforms::load(name, origin, quantity)
         .map(|w| w.scaled(factor))
         .map_err(|e| (key, e))
 }
@@ -205,7 +207,7 @@ fn resolve_outlet(
         Some((w, scale)) => Some(load_waveform(
             site.origin,
             key("pressure_waveform"),
-            &w,
+            (&w, Quantity::Pressure),
             scale * crate::units::DYN_PER_CM2_PER_MMHG,
         )?),
         None => None,

@@ -30,6 +30,14 @@ pub enum WaveformError {
         line: usize,
         found: String,
     },
+    #[error("{file}:{line}: column {column} (`{name}`): {message}")]
+    Unit {
+        file: String,
+        line: usize,
+        column: usize,
+        name: String,
+        message: String,
+    },
     #[error("{file}:{line}: expected {expected} comma-separated columns, found {found}")]
     WrongColumnCount {
         file: String,

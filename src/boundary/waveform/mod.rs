@@ -22,8 +22,10 @@ mod error;
 mod evaluate;
 mod read;
 mod spline;
+mod units;
 
 pub use error::WaveformError;
+pub use units::Quantity;
 
 use spline::periodic_spline_second_derivatives;
 

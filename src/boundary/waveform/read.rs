@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::{Waveform, WaveformError};
+use super::{units, Quantity, Waveform, WaveformError};
 use crate::csv_lines::DataLines;
 
 /// Relative tolerance for "uniform" sampling: decimal times like 0.005 k carry parse
@@ -15,18 +15,40 @@ impl Waveform {
     /// Reads a waveform file. `period`: `None` takes the span implied by uniform sampling
     /// (last t + Δt − first t), which is how the shipped files omit the repeated end sample.
     pub fn from_file(path: impl AsRef<Path>, period: Option<f64>) -> Result<Self, WaveformError> {
+        Self::from_file_as(path, period, None)
+    }
+
+    /// [`Self::from_file`], converting the header's units to those of `quantity` (s, and cm/s
+    /// or mmHg) when one is given; a unit unknown or of another quantity is an error.
+    pub fn from_file_as(
+        path: impl AsRef<Path>,
+        period: Option<f64>,
+        quantity: Option<Quantity>,
+    ) -> Result<Self, WaveformError> {
         let path = path.as_ref();
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|source| WaveformError::Io {
             file: file.clone(),
             source,
         })?;
-        Self::parse(&text, &file, period)
+        Self::parse_as(&text, &file, period, quantity)
     }
 
     /// Parses CSV text; `source` names it in error messages (a file name or `<string>`).
     pub fn parse(text: &str, source: &str, period: Option<f64>) -> Result<Self, WaveformError> {
+        Self::parse_as(text, source, period, None)
+    }
+
+    /// [`Self::parse`], with the units of [`Self::from_file_as`].
+    pub fn parse_as(
+        text: &str,
+        source: &str,
+        period: Option<f64>,
+        quantity: Option<Quantity>,
+    ) -> Result<Self, WaveformError> {
         let file = source.to_string();
+        // Factors to s and the quantity's unit; exactly 1 (numbers unchanged) for s, cm/s, mmHg.
+        let mut scale = [1.0, 1.0];
         let mut header: Option<(String, String)> = None;
         let mut times = Vec::new();
         let mut values = Vec::new();
@@ -54,10 +76,24 @@ impl Waveform {
                 });
             }
             let Some(names) = &header else {
-                header = Some(header_names(&fields, &file, line, trimmed)?);
+                let names = header_names(&fields, &file, line, trimmed)?;
+                if let Some(q) = quantity {
+                    scale =
+                        units::factors(&names.0, &names.1, q).map_err(|(column, message)| {
+                            WaveformError::Unit {
+                                file: file.clone(),
+                                line,
+                                column,
+                                name: fields[column - 1].to_string(),
+                                message,
+                            }
+                        })?;
+                }
+                header = Some(names);
                 continue;
             };
             let [t, v] = sample(&fields, names, &file, line)?;
+            let (t, v) = (t * scale[0], v * scale[1]);
             if let Some(&previous) = times.last() {
                 if t <= previous {
                     return Err(WaveformError::NonIncreasingTime {
@@ -239,5 +275,23 @@ mod tests {
         let e =
             Waveform::parse("t_s,v\n0,1\n0.1,2\n0.2,1\n0.3,1\n", "f.csv", Some(0.2)).unwrap_err();
         assert!(matches!(e, WaveformError::BadPeriod { .. }));
+    }
+
+    #[test]
+    fn units_in_the_header_are_converted_or_refused() {
+        let ms = "t_ms,velocity_mm_s\n0,10\n250,10\n500,20\n750,10\n";
+        let w = Waveform::parse_as(ms, "f.csv", None, Some(Quantity::Velocity)).unwrap();
+        assert_eq!(w.period(), 1.0);
+        assert_eq!(w.times()[1], 0.25);
+        assert_eq!(w.values()[2], 2.0);
+        // Without a quantity the numbers are taken as they are (the generic reader).
+        assert_eq!(Waveform::parse(ms, "f.csv", None).unwrap().period(), 1000.0);
+        let p = "t_s,pressure_mmhg\n0,1\n0.25,1\n0.5,2\n0.75,1\n";
+        let e = Waveform::parse_as(p, "f.csv", None, Some(Quantity::Velocity)).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("f.csv:1: column 2 (`pressure_mmhg`): a pressure unit"),
+            "{e}"
+        );
     }
 }
