@@ -345,3 +345,84 @@ fn waveform_units_are_converted_or_refused() {
         "{out}"
     );
 }
+
+#[test]
+fn exact_solutions_must_fit_the_scene() {
+    let tg = "cases/flows/taylor_green.toml";
+    for waves in ["0.5", "1.5"] {
+        let set = format!("exact.waves={waves}");
+        refused(
+            tg,
+            &[&set],
+            &format!("--set {set}"),
+            "expected a whole number ≥ 1",
+        );
+    }
+    refused(
+        tg,
+        &["exact.waves=1000"],
+        "--set exact.waves=1000",
+        "cells per wavelength",
+    );
+    accepted(tg, &["exact.waves=2"]);
+    let channel = "cases/flows/womersley_channel.toml";
+    refused(
+        channel,
+        &["exact.radius=0.5"],
+        "--set exact.radius=0.5",
+        "exact.radius = 0.5 cm: the channel's walls (the west and east walls) are at 0.925",
+    );
+    refused(
+        "cases/womersley_driven.toml",
+        &["exact.radius=0.8"],
+        "--set exact.radius=0.8",
+        "(vessel.r_up, vessel.r_dw)",
+    );
+}
+
+#[test]
+fn keys_that_do_not_apply_are_refused() {
+    let bend = "cases/centerline_s_bend.toml";
+    for set in [
+        "vessel.shape=\"aneurysm_symmetric\"",
+        "vessel.height=0.2",
+        "vessel.r_up=0.5",
+    ] {
+        let key = set.split('=').next().unwrap();
+        refused(
+            bend,
+            &[set],
+            &format!("--set {set}"),
+            &format!("{key} does not apply to a centerline vessel"),
+        );
+    }
+    refused(
+        "cases/normal_quick.toml",
+        &["vessel.radius_scale=2"],
+        "--set vessel.radius_scale=2",
+        "vessel.radius_scale applies only to a centerline vessel",
+    );
+}
+
+#[test]
+fn a_centerline_column_that_misses_a_coefficient_name_is_warned_about() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("geometry/s_bend.csv")).unwrap();
+    let mut lines = Vec::new();
+    for line in text.lines() {
+        lines.push(match line {
+            l if l.starts_with('#') || l.trim().is_empty() => l.to_string(),
+            l if l.starts_with("x_cm") => format!("{l},Stiffnes"),
+            l => format!("{l},7e5"),
+        });
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bend.csv");
+    std::fs::write(&file, lines.join("\n") + "\n").unwrap();
+    let set = format!("vessel.centerline={}", path(&file));
+    let (out, _) = accepted("cases/centerline_s_bend.toml", &[&set]);
+    assert!(
+        out.contains("column `Stiffnes` is not a coefficient column and is ignored: did you mean `stiffness`?"),
+        "{out}"
+    );
+}

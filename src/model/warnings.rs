@@ -30,6 +30,16 @@ impl Model {
             }
         }
         out.extend(self.waveform_periods());
+        // The centerline file's own (a barely resolved lumen, a 3D file's projection, a
+        // column name that misses a coefficient's).
+        if let Some(c) = self
+            .structures
+            .vessel
+            .as_ref()
+            .and_then(|v| v.centerline.as_ref())
+        {
+            out.extend(c.warnings.iter().map(|w| format!("warning: {w}")));
+        }
         out
     }
 

@@ -120,6 +120,7 @@ fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
     if let Err(crate::vessel::VesselError::InvalidSpec { key, value, reason }) = v.validate() {
         p.push(&key, format!("{key} = {}: {reason}", super::number(value)));
     }
+    inapplicable_keys(scene, v, p);
     // Each wall runs about the domain's length (through the wrap, or inlet to outlet). A
     // centerline vessel is built below: not with a spacing that would never finish.
     let spacing_ok = curves::mesh_width(&scene.domain)
@@ -144,6 +145,52 @@ fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
     let open = v.layout == crate::vessel::VesselLayout::Open;
     if !open && !matches!(scene.boundary.south, SideSpec::Periodic) {
         p.push("boundary.south", "the vessel's walls close through the periodic boundary in y: boundary.south and boundary.north must be periodic");
+    }
+}
+
+/// `[vessel]` keys set (to other than their defaults) where they do not apply: the shape keys
+/// beside a centerline file (the walls come from the file), the centerline keys without one.
+fn inapplicable_keys(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
+    let d = crate::vessel::VesselSpec::default();
+    // The periodic box's Womersley driving takes its radius from r_up, centerline or not.
+    let womersley = scene
+        .driving
+        .as_ref()
+        .is_some_and(|dr| matches!(dr.desired, DesiredVelocity::Womersley { .. }));
+    let (set, why): (Vec<(&str, bool)>, &str) = if v.centerline.is_some() {
+        (
+            vec![
+                ("shape", v.shape != d.shape),
+                ("r_up", v.r_up != d.r_up && !womersley),
+                ("r_dw", v.r_dw != d.r_dw),
+                ("artery_bottom_y", v.artery_bottom_y != d.artery_bottom_y),
+                ("artery_top_y", v.artery_top_y != d.artery_top_y),
+                ("height", v.height != d.height),
+                ("bump_length", v.bump_length != d.bump_length),
+                ("bump_center_y", v.bump_center_y.is_some()),
+                ("bulge_side", v.bulge_side != d.bulge_side),
+                ("reservoir_radius", v.reservoir_radius.is_some()),
+            ],
+            "does not apply to a centerline vessel (its walls come from vessel.centerline)",
+        )
+    } else {
+        (
+            vec![
+                ("units", v.units.is_some()),
+                ("placement", v.placement != d.placement),
+                ("radius_scale", v.radius_scale != d.radius_scale),
+                ("extend_ends", v.extend_ends != d.extend_ends),
+                ("centerline_radius", v.centerline_radius.is_some()),
+                (
+                    "centerline_radius_table",
+                    v.centerline_radius_table.is_some(),
+                ),
+            ],
+            "applies only to a centerline vessel (vessel.centerline = \"FILE\")",
+        )
+    };
+    for (key, _) in set.into_iter().filter(|(_, s)| *s) {
+        p.push(format!("vessel.{key}"), format!("vessel.{key} {why}"));
     }
 }
 

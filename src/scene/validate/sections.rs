@@ -188,7 +188,7 @@ pub(super) fn exact(scene: &Scene, p: &mut Problems) {
         }
         Some(ExactSpec::TaylorGreen { amplitude, waves }) => {
             p.finite("exact.amplitude", *amplitude, "in cm/s");
-            p.positive("exact.waves", *waves, "(vortex pairs across the box)");
+            taylor_green_waves(&scene.domain, *waves, p);
             if !fully_periodic(&scene.boundary) {
                 p.push(
                     "exact.solution",
@@ -208,7 +208,66 @@ pub(super) fn exact(scene: &Scene, p: &mut Problems) {
             p.positive("exact.radius", *radius, "in cm");
             p.finite("exact.amplitude", *amplitude, "in dyn/cm³");
             p.positive("exact.frequency", *frequency, "in Hz");
+            womersley_radius(scene, *radius, p);
         }
+    }
+}
+
+/// Fewest cells per wavelength of a Taylor–Green vortex the grid is taken to resolve: at 4
+/// the centred second differences already err by 20 % in k²; below, the decay rate (and so
+/// the error norm, relative to a vanishing solution) means nothing.
+const MIN_CELLS_PER_WAVE: f64 = 4.0;
+
+/// `exact.waves`: a whole number of vortex pairs across the periodic box (else the solution
+/// is not periodic on it), each resolved by the grid.
+fn taylor_green_waves(d: &DomainSpec, waves: f64, p: &mut Problems) {
+    if !(waves.is_finite() && waves >= 1.0 && waves.fract() == 0.0) {
+        p.range(
+            "exact.waves",
+            waves,
+            "a whole number ≥ 1 of vortex pairs across the periodic box",
+        );
+        return;
+    }
+    let fewest = d.cells[0].min(d.cells[1]) as f64;
+    if fewest / waves < MIN_CELLS_PER_WAVE {
+        p.push(
+            "exact.waves",
+            format!(
+                "exact.waves = {waves}: {} cells per wavelength on {} × {} cells; expected at least {MIN_CELLS_PER_WAVE} (waves ≤ {})",
+                fewest / waves,
+                d.cells[0],
+                d.cells[1],
+                (fewest / MIN_CELLS_PER_WAVE).floor()
+            ),
+        );
+    }
+}
+
+/// `exact.radius` of a Womersley solution: the walls it assumes at ±R about the domain's
+/// centre must be the scene's — a straight `[vessel]`'s r_up = r_dw, or no-slip west and east
+/// sides. (Other walls, e.g. `[[structures]]`, are not compared.)
+fn womersley_radius(scene: &Scene, radius: f64, p: &mut Problems) {
+    let d = &scene.domain;
+    let walls = match &scene.vessel {
+        Some(v) if v.centerline.is_none() => Some(([v.r_up, v.r_dw], "vessel.r_up, vessel.r_dw")),
+        Some(_) => None,
+        None => {
+            let wall = |s: &SideSpec| matches!(s, SideSpec::Wall { .. });
+            let half = 0.5 * (d.x[1] - d.x[0]);
+            (wall(&scene.boundary.west) && wall(&scene.boundary.east))
+                .then_some(([half, half], "the west and east walls"))
+        }
+    };
+    let Some(([a, b], which)) = walls else { return };
+    let off = |r: f64| (r - radius).abs() > 1e-9 * radius.abs().max(r.abs());
+    if radius.is_finite() && radius > 0.0 && (off(a) || off(b)) {
+        p.push(
+            "exact.radius",
+            format!(
+                "exact.radius = {radius} cm: the channel's walls ({which}) are at {a} and {b} cm from its axis; expected the same half-width"
+            ),
+        );
     }
 }
 

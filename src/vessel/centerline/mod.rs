@@ -82,6 +82,46 @@ pub enum Format {
 /// unused.
 pub const COEFFICIENT_COLUMNS: [&str; 5] = ["stiffness", "damping", "bending", "tension", "mass"];
 
+/// A warning for each extra column whose name is a near miss of a coefficient column (the same
+/// but for case, or one or two edits away: `Stiffness`, `stiffnes`): it is carried unused, so
+/// the `[wall]` value applies where the file meant to set its own.
+pub fn column_near_misses(columns: &[Column], source: &str) -> Vec<String> {
+    columns
+        .iter()
+        .filter(|c| !COEFFICIENT_COLUMNS.contains(&c.name.as_str()))
+        .filter_map(|c| {
+            let lower = c.name.to_lowercase();
+            COEFFICIENT_COLUMNS
+                .iter()
+                .find(|k| edit_distance(&lower, k) <= 2)
+                .map(|k| {
+                    format!(
+                        "{source}: column `{}` is not a coefficient column and is ignored: did you mean `{k}`? (the [wall] value applies)",
+                        c.name
+                    )
+                })
+        })
+        .collect()
+}
+
+/// Levenshtein distance (characters inserted, deleted or replaced).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (diagonal + usize::from(ca != *cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
+            diagonal = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
 /// One named per-point column besides position and radius (stiffness, damping, ...).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Column {
@@ -284,7 +324,8 @@ pub fn prepare(mut c: Centerline, options: &LoadOptions) -> Result<PlanarCenterl
             ));
         }
     }
-    let (points, warnings) = plane::project(&c.points, &radius, &c.source)?;
+    let (points, mut warnings) = plane::project(&c.points, &radius, &c.source)?;
+    warnings.extend(column_near_misses(&c.columns, &c.source));
     Ok(PlanarCenterline {
         points,
         radius,
@@ -339,4 +380,34 @@ fn radius_from_table(
             }
         })
         .collect())
+}
+
+#[cfg(test)]
+mod near_miss_tests {
+    use super::*;
+
+    #[test]
+    fn near_misses_of_coefficient_columns_are_warned_about() {
+        let col = |name: &str| Column {
+            name: name.into(),
+            values: vec![1.0],
+        };
+        let cols = [
+            col("stiffness"),
+            col("stiffnes"),
+            col("Stiffness"),
+            col("label"),
+            col("Damping2"),
+        ];
+        let w = column_near_misses(&cols, "f.csv");
+        assert_eq!(w.len(), 3, "{w:?}");
+        assert!(
+            w[0].starts_with("f.csv: column `stiffnes` is not a coefficient column"),
+            "{}",
+            w[0]
+        );
+        assert!(w[1].contains("`Stiffness`") && w[1].contains("did you mean `stiffness`?"));
+        assert!(w[2].contains("`Damping2`") && w[2].contains("`damping`"));
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
 }
