@@ -426,3 +426,13 @@ fn a_centerline_column_that_misses_a_coefficient_name_is_warned_about() {
         "{out}"
     );
 }
+
+#[test]
+fn a_huge_ratio_to_the_time_step_limit_is_printed_short() {
+    let set = "wall.stiffness=1e300";
+    let out = ibvessel(&["check", "cases/normal_quick.toml", "--set", set]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("is 8.45e145× the binding limit"), "{err}");
+    assert!(err.len() < 600, "{err}");
+}

@@ -135,6 +135,16 @@ pub fn is_auto(model: &Model) -> bool {
     model.scene.time.dt == TimeStep::Auto
 }
 
+/// A ratio to two decimals, or in exponent form when huge (a coefficient of 1e300 gives a
+/// ratio of 145 digits otherwise).
+fn ratio(r: f64) -> String {
+    if r < 1e6 {
+        format!("{r:.2}")
+    } else {
+        format!("{r:.2e}")
+    }
+}
+
 /// `check` and `run` refuse a fixed dt above [`REFUSE_ABOVE`] × the binding limit unless
 /// `force` (it is bound to go unstable; a study of instability passes `--force`). The message
 /// names the key; the caller locates it in the file ([`crate::scene::locate_key`]).
@@ -144,9 +154,9 @@ pub fn guard(model: &Model, force: bool) -> Result<(), String> {
     }
     match model.binding_dt_limit() {
         Some(l) if model.dt > REFUSE_ABOVE * l.dt => Err(format!(
-            "time.dt = {} s is {:.2}× the binding limit {:.4e} s ({}): more than {REFUSE_ABOVE}× is refused; use dt = \"auto\", a smaller dt, or pass --force",
+            "time.dt = {} s is {}× the binding limit {:.4e} s ({}): more than {REFUSE_ABOVE}× is refused; use dt = \"auto\", a smaller dt, or pass --force",
             model.dt,
-            model.dt / l.dt,
+            ratio(model.dt / l.dt),
             l.dt,
             l.reason
         )),
