@@ -436,3 +436,18 @@ fn a_huge_ratio_to_the_time_step_limit_is_printed_short() {
     assert!(err.contains("is 8.45e145× the binding limit"), "{err}");
     assert!(err.len() < 600, "{err}");
 }
+
+#[test]
+fn a_vanishing_exact_solution_is_warned_about() {
+    let tg = "cases/flows/taylor_green.toml";
+    let (out, _) = accepted(
+        tg,
+        &["fluid.viscosity=100", "time.dt=1e-6", "time.end=0.05"],
+    );
+    assert!(
+        out.contains("warning: exact: the Taylor–Green vortex decays to"),
+        "{out}"
+    );
+    let (out, _) = accepted(tg, &[]);
+    assert!(!out.contains("warning: exact"), "{out}");
+}

@@ -30,6 +30,7 @@ impl Model {
             }
         }
         out.extend(self.waveform_periods());
+        out.extend(self.vanishing_exact_solution());
         // The centerline file's own (a barely resolved lumen, a 3D file's projection, a
         // column name that misses a coefficient's).
         if let Some(c) = self
@@ -41,6 +42,25 @@ impl Model {
             out.extend(c.warnings.iter().map(|w| format!("warning: {w}")));
         }
         out
+    }
+
+    /// A Taylor–Green vortex that has decayed to almost nothing by the end: the relative error
+    /// then divides by round-off (1e292 was reported as a result).
+    fn vanishing_exact_solution(&self) -> Option<String> {
+        let Some(crate::scene::ExactSpec::TaylorGreen { waves, .. }) = &self.scene.exact else {
+            return None;
+        };
+        let g = &self.grid;
+        let k = |l: f64| 2.0 * std::f64::consts::PI * waves / l;
+        let (kx, ky) = (k(g.x1() - g.x0), k(g.y1() - g.y0));
+        let nu = self.scene.fluid.viscosity / self.scene.fluid.density;
+        let left = (-nu * (kx * kx + ky * ky) * self.t_end).exp();
+        (left < 1e-6).then(|| {
+            format!(
+                "warning: exact: the Taylor–Green vortex decays to {left:.1e} of its amplitude by t = {} s: its relative error compares with almost nothing; shorten the run or lower the viscosity",
+                self.t_end
+            )
+        })
     }
 
     /// A waveform whose period is not `time.period`: allowed (the waveform repeats on its own
