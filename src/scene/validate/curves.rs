@@ -5,6 +5,7 @@
 
 use super::{number, Problems};
 use crate::scene::*;
+use crate::vessel::geometry::dist;
 
 /// The smallest wall spacing accepted, as a fraction of h. The method wants ds ≈ h/2 (docs/ib.md:
 /// closer than that adds nothing the kernel, 4h wide, can see; farther leaks); h/100 already puts
@@ -48,10 +49,6 @@ pub fn shape_size(shape: &CurveShapeSpec) -> Option<(f64, f64)> {
             Some((length, span(0).max(span(1))))
         }
     }
-}
-
-fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
 /// The mesh width of a sound domain (square cells already checked), else `None`.
