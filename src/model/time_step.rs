@@ -95,6 +95,32 @@ pub fn choose_auto(provisional: &Model) -> Result<DtChoice, String> {
     })
 }
 
+/// `Err((effect, message))` when an effect's time-step limit is not a positive number (NaN
+/// from a degenerate input the validation missed): such a limit would neither bind nor be
+/// printed meaningfully, so the scene is refused rather than run unguarded.
+pub fn limits_are_numbers(model: &Model) -> Result<(), (String, String)> {
+    let limits = model
+        .effects
+        .iter()
+        .filter_map(|e| e.dt_limit(model).map(|l| (e.label(), l)));
+    for (label, l) in limits.chain(
+        combined_limits(&model.effects)
+            .into_iter()
+            .map(|l| ("wall force".to_string(), l)),
+    ) {
+        if l.dt.is_nan() || l.dt <= 0.0 {
+            return Err((
+                label,
+                format!(
+                    "the time-step limit is dt ≤ {} s ({}): not a positive number, so some scene value is degenerate (a zero-size curve, a zero or non-finite coefficient)",
+                    l.dt, l.reason
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The choice of a fixed step: the binding limit beside it.
 pub fn fixed_choice(model: &Model) -> DtChoice {
     DtChoice {
@@ -109,6 +135,16 @@ pub fn is_auto(model: &Model) -> bool {
     model.scene.time.dt == TimeStep::Auto
 }
 
+/// A ratio to two decimals, or in exponent form when huge (a coefficient of 1e300 gives a
+/// ratio of 145 digits otherwise).
+fn ratio(r: f64) -> String {
+    if r < 1e6 {
+        format!("{r:.2}")
+    } else {
+        format!("{r:.2e}")
+    }
+}
+
 /// `check` and `run` refuse a fixed dt above [`REFUSE_ABOVE`] × the binding limit unless
 /// `force` (it is bound to go unstable; a study of instability passes `--force`). The message
 /// names the key; the caller locates it in the file ([`crate::scene::locate_key`]).
@@ -118,9 +154,9 @@ pub fn guard(model: &Model, force: bool) -> Result<(), String> {
     }
     match model.binding_dt_limit() {
         Some(l) if model.dt > REFUSE_ABOVE * l.dt => Err(format!(
-            "time.dt = {} s is {:.2}× the binding limit {:.4e} s ({}): more than {REFUSE_ABOVE}× is refused; use dt = \"auto\", a smaller dt, or pass --force",
+            "time.dt = {} s is {}× the binding limit {:.4e} s ({}): more than {REFUSE_ABOVE}× is refused; use dt = \"auto\", a smaller dt, or pass --force",
             crate::units::compact(model.dt),
-            model.dt / l.dt,
+            ratio(model.dt / l.dt),
             l.dt,
             l.reason
         )),

@@ -4,7 +4,7 @@
 //! plain sections because these checks read several sections at once and build a centerline
 //! vessel's walls to surface its file's errors as scene errors.
 
-use super::Problems;
+use super::{curves, Problems};
 use crate::scene::*;
 
 /// `[ib]`: a positive penalty stiffness and stretch bound.
@@ -54,6 +54,9 @@ fn structures(scene: &Scene, p: &mut Problems) {
             s.rest_ratio,
             "(rest length / reference spacing)",
         );
+        if let Some(h) = curves::mesh_width(&scene.domain) {
+            curves::structure(k, s, h, p);
+        }
     }
 }
 
@@ -72,6 +75,7 @@ fn wall(scene: &Scene, p: &mut Problems) {
             w.reservoir_stiffness,
             "in dyn/cm³",
         );
+        preload(scene, w, p);
     }
     if scene.wall.is_some() && scene.vessel.is_none() {
         p.push(
@@ -81,16 +85,49 @@ fn wall(scene: &Scene, p: &mut Problems) {
     }
 }
 
+/// The largest initial transmural pressure accepted (mmHg): ten times a systolic pressure.
+const MAX_INITIAL_PRESSURE_MMHG: f64 = 1000.0;
+
+/// `wall.initial_pressure` and `wall.preload_taper` (docs/model.md A7): a finite pressure,
+/// and a taper no longer than the domain (a longer one never reaches the full preload).
+fn preload(scene: &Scene, w: &WallSpec, p: &mut Problems) {
+    let pressure = w.initial_pressure;
+    if !(pressure.is_finite() && pressure.abs() <= MAX_INITIAL_PRESSURE_MMHG) {
+        p.range(
+            "wall.initial_pressure",
+            pressure,
+            &format!("a finite value in mmHg, at most {MAX_INITIAL_PRESSURE_MMHG} in size"),
+        );
+    }
+    let longest = scene
+        .vessel
+        .as_ref()
+        .map_or(f64::INFINITY, |v| v.domain_length);
+    let taper = w.preload_taper;
+    if !(taper.is_finite() && taper >= 0.0 && taper <= longest) {
+        p.range(
+            "wall.preload_taper",
+            taper,
+            &format!("a length in cm in [0, {longest}] (the vessel's domain length)"),
+        );
+    }
+}
+
 /// `[vessel]`: a sound spec laid out for the scene's domain (then its centerline walls), and
 /// a periodic y boundary unless the layout is open.
 fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
+    // The spec's keys come back as `vessel.KEY` already.
     if let Err(crate::vessel::VesselError::InvalidSpec { key, value, reason }) = v.validate() {
         p.push(
-            // The key comes with its `vessel.` prefix.
-            key.clone(),
+            &key,
             format!("{key} = {}: {reason}", crate::units::compact(value)),
         );
     }
+    inapplicable_keys(scene, v, p);
+    // Each wall runs about the domain's length (through the wrap, or inlet to outlet). A
+    // centerline vessel is built below: not with a spacing that would never finish.
+    let spacing_ok = curves::mesh_width(&scene.domain)
+        .is_some_and(|h| curves::spacing("vessel.ds", v.ds, h, 2.0 * v.domain_length, p));
     let d = &scene.domain;
     let (w, l) = (v.domain_half_width, v.domain_length);
     let fits = (d.x[0] + w).abs() < 1e-9
@@ -105,7 +142,7 @@ fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
                 -w, w, l, d.x[0], d.x[1], d.y[0], d.y[1]
             ),
         );
-    } else {
+    } else if spacing_ok {
         centerline(scene, v, p);
     }
     let open = v.layout == crate::vessel::VesselLayout::Open;
@@ -114,11 +151,65 @@ fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
     }
 }
 
+/// `[vessel]` keys set (to other than their defaults) where they do not apply: the shape keys
+/// beside a centerline file (the walls come from the file), the centerline keys without one.
+fn inapplicable_keys(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
+    let d = crate::vessel::VesselSpec::default();
+    // The periodic box's Womersley driving takes its radius from r_up, centerline or not.
+    let womersley = scene
+        .driving
+        .as_ref()
+        .is_some_and(|dr| matches!(dr.desired, DesiredVelocity::Womersley { .. }));
+    let (set, why): (Vec<(&str, bool)>, &str) = if v.centerline.is_some() {
+        (
+            vec![
+                ("shape", v.shape != d.shape),
+                ("r_up", v.r_up != d.r_up && !womersley),
+                ("r_dw", v.r_dw != d.r_dw),
+                ("artery_bottom_y", v.artery_bottom_y != d.artery_bottom_y),
+                ("artery_top_y", v.artery_top_y != d.artery_top_y),
+                ("height", v.height != d.height),
+                ("bump_length", v.bump_length != d.bump_length),
+                ("bump_center_y", v.bump_center_y.is_some()),
+                ("bulge_side", v.bulge_side != d.bulge_side),
+                ("reservoir_radius", v.reservoir_radius.is_some()),
+            ],
+            "does not apply to a centerline vessel (its walls come from vessel.centerline)",
+        )
+    } else {
+        (
+            vec![
+                ("units", v.units.is_some()),
+                ("placement", v.placement != d.placement),
+                ("radius_scale", v.radius_scale != d.radius_scale),
+                ("extend_ends", v.extend_ends != d.extend_ends),
+                ("centerline_radius", v.centerline_radius.is_some()),
+                (
+                    "centerline_radius_table",
+                    v.centerline_radius_table.is_some(),
+                ),
+            ],
+            "applies only to a centerline vessel (vessel.centerline = \"FILE\")",
+        )
+    };
+    for (key, _) in set.into_iter().filter(|(_, s)| *s) {
+        p.push(format!("vessel.{key}"), format!("vessel.{key} {why}"));
+    }
+}
+
 /// `[driving]`: a positive coefficient, between a `[vessel]`'s bridges.
 fn driving(scene: &Scene, p: &mut Problems) {
     if let Some(dr) = &scene.driving {
         p.positive("driving.alpha", dr.alpha, "in g/(cm³·s)");
         p.finite("driving.velocity_scale", dr.velocity_scale, "");
+        if let DesiredVelocity::Womersley {
+            amplitude,
+            frequency,
+        } = dr.desired
+        {
+            p.finite("driving.desired.amplitude", amplitude, "in dyn/cm³");
+            p.positive("driving.desired.frequency", frequency, "in Hz");
+        }
         if scene.vessel.is_none() {
             p.push(
                 "driving",

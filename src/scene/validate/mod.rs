@@ -10,6 +10,7 @@
 //! (the open vessel's `[inlet]`, `[[outlets]]`, `[exterior]`).
 
 mod boundary;
+pub mod curves;
 mod immersed;
 mod open;
 mod sections;

@@ -86,8 +86,19 @@ pub(super) fn domain(d: &DomainSpec, p: &mut Problems) -> bool {
     true
 }
 
+/// The densities accepted (g/cm³): from a thin gas to beyond the densest metal. The solver
+/// divides by ρ, so a subnormal density gives infinite accelerations, not a fluid.
+pub const DENSITY_RANGE: [f64; 2] = [1e-6, 1e3];
+
 pub(super) fn fluid(f: &FluidSpec, p: &mut Problems) {
-    p.positive("fluid.density", f.density, "in g/cm³ (blood: 1.05)");
+    let [lo, hi] = DENSITY_RANGE;
+    if !(f.density.is_finite() && (lo..=hi).contains(&f.density)) {
+        p.range(
+            "fluid.density",
+            f.density,
+            &format!("a value in [{lo:e}, {hi:e}] g/cm³ (blood: 1.05)"),
+        );
+    }
     if !(f.viscosity.is_finite() && f.viscosity >= 0.0) {
         p.range(
             "fluid.viscosity",
@@ -187,7 +198,7 @@ pub(super) fn exact(scene: &Scene, p: &mut Problems) {
         }
         Some(ExactSpec::TaylorGreen { amplitude, waves }) => {
             p.finite("exact.amplitude", *amplitude, "in cm/s");
-            p.positive("exact.waves", *waves, "(vortex pairs across the box)");
+            taylor_green_waves(&scene.domain, *waves, p);
             if !fully_periodic(&scene.boundary) {
                 p.push(
                     "exact.solution",
@@ -207,20 +218,103 @@ pub(super) fn exact(scene: &Scene, p: &mut Problems) {
             p.positive("exact.radius", *radius, "in cm");
             p.finite("exact.amplitude", *amplitude, "in dyn/cm³");
             p.positive("exact.frequency", *frequency, "in Hz");
+            womersley_radius(scene, *radius, p);
         }
     }
 }
+
+/// Fewest cells per wavelength of a Taylor–Green vortex the grid is taken to resolve: at 4
+/// the centred second differences already err by 20 % in k²; below, the decay rate (and so
+/// the error norm, relative to a vanishing solution) means nothing.
+const MIN_CELLS_PER_WAVE: f64 = 4.0;
+
+/// `exact.waves`: a whole number of vortex pairs across the periodic box (else the solution
+/// is not periodic on it), each resolved by the grid.
+fn taylor_green_waves(d: &DomainSpec, waves: f64, p: &mut Problems) {
+    if !(waves.is_finite() && waves >= 1.0 && waves.fract() == 0.0) {
+        p.range(
+            "exact.waves",
+            waves,
+            "a whole number ≥ 1 of vortex pairs across the periodic box",
+        );
+        return;
+    }
+    let fewest = d.cells[0].min(d.cells[1]) as f64;
+    if fewest / waves < MIN_CELLS_PER_WAVE {
+        p.push(
+            "exact.waves",
+            format!(
+                "exact.waves = {waves}: {} cells per wavelength on {} × {} cells; expected at least {MIN_CELLS_PER_WAVE} (waves ≤ {})",
+                fewest / waves,
+                d.cells[0],
+                d.cells[1],
+                (fewest / MIN_CELLS_PER_WAVE).floor()
+            ),
+        );
+    }
+}
+
+/// `exact.radius` of a Womersley solution: the walls it assumes at ±R about the domain's
+/// centre must be the scene's — a straight `[vessel]`'s r_up = r_dw, or no-slip west and east
+/// sides. (Other walls, e.g. `[[structures]]`, are not compared.)
+fn womersley_radius(scene: &Scene, radius: f64, p: &mut Problems) {
+    let d = &scene.domain;
+    let walls = match &scene.vessel {
+        Some(v) if v.centerline.is_none() => Some(([v.r_up, v.r_dw], "vessel.r_up, vessel.r_dw")),
+        Some(_) => None,
+        None => {
+            let wall = |s: &SideSpec| matches!(s, SideSpec::Wall { .. });
+            let half = 0.5 * (d.x[1] - d.x[0]);
+            (wall(&scene.boundary.west) && wall(&scene.boundary.east))
+                .then_some(([half, half], "the west and east walls"))
+        }
+    };
+    let Some(([a, b], which)) = walls else { return };
+    let off = |r: f64| (r - radius).abs() > 1e-9 * radius.abs().max(r.abs());
+    if radius.is_finite() && radius > 0.0 && (off(a) || off(b)) {
+        p.push(
+            "exact.radius",
+            format!(
+                "exact.radius = {radius} cm: the channel's walls ({which}) are at {a} and {b} cm from its axis; expected the same half-width"
+            ),
+        );
+    }
+}
+
+/// Most multigrid cycles per solve: the slowest factor measured is 0.58 per cycle
+/// (docs/multigrid.md), which reaches 1e-14 in 60 cycles; a solve that has not converged in
+/// 1000 never will, and a step of more cycles cannot be interrupted (signals are honoured
+/// between steps).
+pub const MAX_SOLVER_CYCLES: usize = 1000;
+/// Most smoothing sweeps before (or after) a coarse-grid correction: red-black Gauss–Seidel
+/// damps the high modes by about ¼ per sweep, so 20 sweeps take them down 1e-12, below any
+/// tolerance; more only repeat work the coarse grid must do.
+pub const MAX_SWEEPS: usize = 20;
 
 pub(super) fn solver(scene: &Scene, p: &mut Problems) {
     let s = &scene.solver;
     if !(s.tolerance > 0.0 && s.tolerance < 1.0) {
         p.range("solver.tolerance", s.tolerance, "a value in (0, 1)");
     }
-    if s.max_cycles == 0 {
+    if s.max_cycles == 0 || s.max_cycles > MAX_SOLVER_CYCLES {
         p.push(
             "solver.max_cycles",
-            "solver.max_cycles = 0: expected at least 1 cycle",
+            format!(
+                "solver.max_cycles = {}: expected 1 to {MAX_SOLVER_CYCLES} cycles",
+                s.max_cycles
+            ),
         );
+    }
+    for (key, n) in [
+        ("solver.pre_sweeps", s.pre_sweeps),
+        ("solver.post_sweeps", s.post_sweeps),
+    ] {
+        if n > MAX_SWEEPS {
+            p.push(
+                key,
+                format!("{key} = {n}: expected at most {MAX_SWEEPS} sweeps"),
+            );
+        }
     }
     if s.pre_sweeps + s.post_sweeps == 0 {
         p.push(
