@@ -13,9 +13,10 @@ pub fn dyn_to_mmhg(p: f64) -> f64 {
 }
 
 /// A number for a message: as written for everyday magnitudes (`0.25`, `1024`), in exponent
-/// form beyond them (`1e300`, `1e-300`), where `{}` would print hundreds of digits.
+/// form beyond them (`1e300`, `1e-300`, `6.283185307179586e10`), where `{}` would print
+/// hundreds of digits (or a long run of them for a value with a fraction).
 pub fn compact(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&x.abs()) {
+    if x == 0.0 || !x.is_finite() || (1e-5..1e7).contains(&x.abs()) {
         format!("{x}")
     } else {
         format!("{x:e}")
@@ -31,6 +32,7 @@ mod tests {
         assert_eq!(compact(-1024.0), "-1024");
         assert_eq!(compact(1e300), "1e300");
         assert_eq!(compact(1e-300), "1e-300");
+        assert_eq!(compact(62831853071.79586), "6.283185307179586e10");
         assert_eq!(compact(f64::NAN), "NaN");
     }
 }
