@@ -3,6 +3,17 @@
 //!
 //! See `docs/architecture.md` for the layout and `docs/model.md` for the equations.
 
+/// `eprintln!` that ignores a closed or failing stderr (`ibvessel run … 2>&1 | head -1`):
+/// `eprintln!` panics when its write fails, which would end a run mid-way (exit 101, a
+/// half-written folder) over a message to a terminal that is gone.
+#[macro_export]
+macro_rules! say_stderr {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 pub mod analysis;
 pub mod bench;
 pub mod boundary;

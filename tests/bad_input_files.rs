@@ -355,3 +355,40 @@ fn an_existing_read_only_output_folder_is_refused_before_running() {
         &[path(&dir), "cannot write into the output folder"],
     );
 }
+
+/// A closed stderr (`ibvessel … 2>&1 | head -1`) made `eprintln!` panic: exit 101, and a run
+/// stopped half-written. Both ends of the pipe the program writes to are closed before it
+/// starts, so every write fails: bad input still exits 2, a short run still finishes (0).
+#[test]
+fn a_closed_stderr_does_not_panic() {
+    let run_dir = tempfile::tempdir().unwrap();
+    let out_dir = run_dir.path().join("run");
+    let cases: [(&[&str], i32); 2] = [
+        (&["check", "cases/bad/empty.toml"], 2),
+        (
+            &[
+                "run",
+                CHANNEL,
+                "--set",
+                "time.end=0.002",
+                "--threads",
+                "1",
+                "--out",
+                path(&out_dir),
+            ],
+            0,
+        ),
+    ];
+    for (args, code) in cases {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_ibvessel"))
+            .args(args)
+            .stdout(writer.try_clone().unwrap())
+            .stderr(writer)
+            .status()
+            .unwrap();
+        assert_eq!(status.code(), Some(code), "{args:?}");
+    }
+    assert!(out_dir.join("summary.json").is_file());
+}

@@ -76,7 +76,7 @@ pub fn compare(args: &CompareArgs) -> Result<u8, CliError> {
         ))
     })?;
     if !args.quiet {
-        eprintln!(
+        crate::say_stderr!(
             "ibvessel compare: {} treatments → {}",
             treatments.len(),
             args.out.join(compare::MD_FILE).display()
@@ -145,7 +145,7 @@ fn classify(args: &CompareArgs) -> Result<Vec<Input>, CliError> {
         return Err(CliError::input(problems.join("\nerror: ")));
     }
     if !args.set.is_empty() && !inputs.iter().any(|i| matches!(i, Input::Scene { .. })) {
-        eprintln!("warning: --set applies to scenes only, and no scene was given");
+        crate::say_stderr!("warning: --set applies to scenes only, and no scene was given");
     }
     Ok(inputs)
 }
@@ -157,15 +157,18 @@ fn run_scenes(args: &CompareArgs, scenes: &[(&Model, PathBuf)]) -> Result<(), Cl
     for (m, _) in scenes {
         if let Some(limit) = m.binding_dt_limit() {
             if m.dt > limit.dt {
-                eprintln!(
+                crate::say_stderr!(
                     "warning: {}: dt = {} s exceeds the binding limit {:.4e} s ({})",
-                    m.name, m.dt, limit.dt, limit.reason
+                    m.name,
+                    m.dt,
+                    limit.dt,
+                    limit.reason
                 );
             }
         }
     }
     if !args.quiet {
-        eprintln!(
+        crate::say_stderr!(
             "ibvessel compare: running {n} scene{}, {jobs} at a time → {}",
             if n == 1 { "" } else { "s" },
             args.out.display()
@@ -175,10 +178,10 @@ fn run_scenes(args: &CompareArgs, scenes: &[(&Model, PathBuf)]) -> Result<(), Cl
         let name = &scenes[i].0.name;
         match result {
             Ok(_) if !args.quiet => {
-                eprintln!("ibvessel compare: [{k}/{n}] {name}: ok in {seconds:.1} s")
+                crate::say_stderr!("ibvessel compare: [{k}/{n}] {name}: ok in {seconds:.1} s")
             }
             Ok(_) => {}
-            Err((status, message)) => eprintln!(
+            Err((status, message)) => crate::say_stderr!(
                 "ibvessel compare: [{k}/{n}] {name}: {}: {message}",
                 status.as_str()
             ),

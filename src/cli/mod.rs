@@ -320,7 +320,7 @@ pub fn main() -> ExitCode {
     match dispatch(cli) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {}", e.message);
+            crate::say_stderr!("error: {}", e.message);
             ExitCode::from(e.code)
         }
     }

@@ -52,7 +52,7 @@ impl Progress for Bar {
     fn warn(&mut self, message: &str) {
         match &self.bar {
             Some(bar) => bar.println(message),
-            None => eprintln!("{message}"),
+            None => crate::say_stderr!("{message}"),
         }
     }
 

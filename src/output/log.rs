@@ -42,7 +42,7 @@ impl RunLog {
     /// A line the terminal shows too (unless quiet), e.g. the run's header.
     pub fn say(&mut self, text: &str) -> std::io::Result<()> {
         if self.echo == Echo::Everything {
-            eprintln!("{text}");
+            crate::say_stderr!("{text}");
         }
         self.note(text)
     }
@@ -50,7 +50,7 @@ impl RunLog {
     /// A warning: shown on the terminal also when quiet.
     pub fn warn(&mut self, text: &str) -> std::io::Result<()> {
         if self.echo != Echo::Nothing {
-            eprintln!("{text}");
+            crate::say_stderr!("{text}");
         }
         self.note(text)
     }

@@ -112,7 +112,7 @@ pub fn accuracy(opts: &AccuracyOptions) -> Result<AccuracyReport, String> {
         let r = run_variant(v, i, &opts.out);
         if opts.verbose {
             let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            eprintln!(
+            crate::say_stderr!(
                 "[{k}/{}] {} {}: {} in {:.1} s{}",
                 variants.len(),
                 v.problem.name(),

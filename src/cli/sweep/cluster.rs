@@ -128,7 +128,7 @@ pub(super) fn emit_slurm(dir: &Path, args: &SweepArgs, plan: &Plan) -> Result<u8
     let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     crate::output::write_atomic(&path, json.as_bytes()).map_err(|e| io(&path, e))?;
     if !args.quiet {
-        eprintln!(
+        crate::say_stderr!(
             "ibvessel sweep: {} scenes in {}; submit with `sbatch {}`, then `ibvessel sweep --collect {}`",
             variants.len(),
             scenes.display(),
@@ -254,7 +254,7 @@ pub(super) fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
             let run = dir.join("runs").join(&v.name);
             let (status, summary) = collected(&run);
             if status != Status::Ok && !quiet {
-                eprintln!("ibvessel sweep: {}: {}", v.name, status.as_str());
+                crate::say_stderr!("ibvessel sweep: {}: {}", v.name, status.as_str());
             }
             Row {
                 values: v.values.clone(),

@@ -130,7 +130,7 @@ fn resolve(args: &SweepArgs, variants: &[Variant], emit: bool) -> Result<Vec<Mod
     for (v, m) in variants.iter().zip(&models) {
         if let Some(limit) = m.binding_dt_limit() {
             if m.dt > limit.dt {
-                eprintln!(
+                crate::say_stderr!(
                     "warning: variant {}: dt = {} s exceeds the binding limit {:.4e} s ({})",
                     v.overrides.join(","),
                     m.dt,
@@ -168,7 +168,7 @@ fn run_sweep(args: &SweepArgs, plan: &Plan) -> Result<u8, CliError> {
     let n = variants.len();
     let jobs = job_count(args.jobs, n);
     if !args.quiet {
-        eprintln!(
+        crate::say_stderr!(
             "ibvessel sweep: {} ({}): {n} variant{} over {}, {jobs} at a time → {}",
             base.name,
             base.origin,
@@ -188,10 +188,10 @@ fn run_sweep(args: &SweepArgs, plan: &Plan) -> Result<u8, CliError> {
         match result {
             Ok(_) => {
                 if !args.quiet {
-                    eprintln!("ibvessel sweep: [{k}/{n}] {label}: ok in {seconds:.1} s");
+                    crate::say_stderr!("ibvessel sweep: [{k}/{n}] {label}: ok in {seconds:.1} s");
                 }
             }
-            Err((status, message)) => eprintln!(
+            Err((status, message)) => crate::say_stderr!(
                 "ibvessel sweep: [{k}/{n}] {label}: {}: {message}",
                 status.as_str()
             ),
@@ -220,7 +220,7 @@ fn run_sweep(args: &SweepArgs, plan: &Plan) -> Result<u8, CliError> {
     let code = finish(&out.join("sweep.csv"), keys, &rows, args.quiet)?;
     match interrupt.requested() {
         Some(signal) => {
-            eprintln!(
+            crate::say_stderr!(
                 "ibvessel sweep: interrupted by {}; each interrupted variant continues with `ibvessel run --resume {}/<variant>`",
                 signal_name(signal),
                 out.display()

@@ -64,7 +64,7 @@ pub(super) fn finish(
         if interrupted > 0 {
             parts.push(format!("{interrupted} interrupted"));
         }
-        eprintln!(
+        crate::say_stderr!(
             "ibvessel sweep: {} of {} variants; table in {}",
             parts.join(", "),
             rows.len(),
