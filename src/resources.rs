@@ -118,7 +118,10 @@ impl OutputEstimate {
         let frames = if !plan.fields.any() {
             0
         } else if plan.fields_every > 0.0 {
-            (model.t_end / plan.fields_every).floor() as usize + 2
+            // At most one frame per step and the initial one: an interval below Δt writes
+            // every step (in f64: t_end/1e-20 is past usize and wrapped to one frame).
+            let scheduled = (model.t_end / plan.fields_every).floor() + 2.0;
+            scheduled.min(model.steps as f64 + 1.0) as usize
         } else {
             1
         };

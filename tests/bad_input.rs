@@ -455,7 +455,8 @@ fn a_grid_too_large_for_memory_is_refused_before_allocating() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
 }
 
-/// The output guard: frames every step of a 512 × 2048 run (≈ 30 000 frames, over a TB) are
+/// The output guard: frames every step of a 512 × 2048 run (15 000 steps of the default and the
+/// initial frame: an interval of 1e-4 s below its Δt of 2e-4 s writes one per step, over a TB) are
 /// refused by `check` and `run` before anything is written, naming the keys to change, unless
 /// the file system really has that much room.
 #[test]
@@ -475,13 +476,13 @@ fn output_too_large_for_the_disk_is_refused_before_writing() {
     }
     let problem = "the run would write about";
     assert_refused(
-        "check with 30 000 frames",
+        "check with 15 001 frames",
         &out,
         "cases/default.toml",
         problem,
     );
     assert!(
-        err.contains("30002 frames") && err.contains("output.fields_every"),
+        err.contains("15001 frames") && err.contains("output.fields_every"),
         "{err}"
     );
     let out_dir = tmp.path().join("huge");
