@@ -451,3 +451,67 @@ fn a_vanishing_exact_solution_is_warned_about() {
     let (out, _) = accepted(tg, &[]);
     assert!(!out.contains("warning: exact"), "{out}");
 }
+
+/// Pressures and waveform factors that are finite but absurd (1e300) passed `check` and
+/// overflowed at step 1 (second adversarial round); a Windkessel whose R_d·C is 1e303 s wrote
+/// NaN into series.csv at t = 0; a gap of 1e300 cells wrapped into open faces in the lumen.
+#[test]
+fn absurd_pressures_time_constants_and_gaps_are_refused() {
+    let open = ["domain.cells=[32,96]", "time.dt=1e-4"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        open.iter().chain(extra).copied().collect()
+    };
+    let channel = "cases/flows/channel.toml";
+    let set = "boundary.south.pressure=1e300";
+    refused(channel, &[set], &format!("--set {set}"), "|x| ≤ 1333220");
+    let set = "outlets.0.pressure_scale=1e300";
+    let sets = with(&[set]);
+    refused(
+        "cases/open_pressure.toml",
+        &sets,
+        &format!("--set {set}"),
+        "|x| ≤ 100",
+    );
+    let set = "feedback.pressure_scale=-1e300";
+    refused(
+        "cases/normal_quick.toml",
+        &[set],
+        &format!("--set {set}"),
+        "|x| ≤ 100",
+    );
+    let sets = with(&[
+        "outlets.0.fit=false",
+        "outlets.0.r_proximal=100",
+        "outlets.0.compliance=1e300",
+        "outlets.0.r_distal=3000",
+    ]);
+    let problem = "expected a time constant ≤ 1e6 s";
+    refused(
+        "cases/open_windkessel.toml",
+        &sets,
+        "--set outlets.0.compliance",
+        problem,
+    );
+    let sets = with(&["exterior.gap_cells=1e300"]);
+    let scene = "cases/open_windkessel.toml";
+    refused(scene, &sets, scene, "leaves no open exterior face");
+    // Ordinary values of the same keys still pass.
+    accepted(channel, &["boundary.south.pressure=1333"]);
+}
+
+/// The frame count behind the disk check: at most one frame per step and the initial one,
+/// however small `output.fields_every` (1e-20 wrapped to one frame; 1e-8 counted 3e8).
+#[test]
+fn the_frame_estimate_is_at_most_one_frame_per_step() {
+    for every in ["1e-20", "1e-8"] {
+        let sets = [
+            format!("output.fields_every={every}"),
+            "time.cycles=3".into(),
+        ];
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let (out, _) = accepted("cases/normal_quick.toml", &sets);
+        let line = out.lines().find(|l| l.starts_with("resources:")).unwrap();
+        let steps = "30001 frames";
+        assert!(line.contains(steps), "fields_every = {every}: {line}");
+    }
+}

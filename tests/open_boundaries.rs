@@ -554,6 +554,8 @@ fn open_scene_errors_are_located() {
             "set by the open vessel",
         ),
         ("exterior.gap_cells=200", "no open exterior face"),
+        // Past usize: the cast saturates and must not wrap into a few exterior faces.
+        ("exterior.gap_cells=1e300", "no open exterior face"),
         ("exterior.gap_cells=1", "kernel reach"),
         (
             "outlets.0.from=-0.75 && outlets.0.to=0.75",

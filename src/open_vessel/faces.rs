@@ -138,7 +138,8 @@ pub fn open_faces(
         return Err((
             "exterior.gap_cells".into(),
             format!(
-                "= {gap_cells}: the no-slip stub must cover the wall's kernel reach, {reach_cells} cells (an open face within it lets the lumen pressure leak around the wall end)"
+                "a no-slip stub of {} cells does not cover the wall's kernel reach, {reach_cells} cells (an open face within it lets the lumen pressure leak around the wall end)",
+                crate::units::compact(gap_cells)
             ),
         ));
     }
@@ -172,7 +173,8 @@ pub fn open_faces(
         if lumen.start > gap {
             out.push(0..lumen.start - gap);
         }
-        if lumen.end + gap < n {
+        // Saturating: a gap of 1e300 cells casts to usize::MAX, which must not wrap.
+        if lumen.end.saturating_add(gap) < n {
             out.push(lumen.end + gap..n);
         }
         out
@@ -182,7 +184,8 @@ pub fn open_faces(
         return Err((
             "exterior.gap_cells".into(),
             format!(
-                "no open exterior face is left beside the lumen with a {gap}-cell stub: the tissue could not give way"
+                "a no-slip stub of {} cells leaves no open exterior face beside the lumen: the tissue could not give way",
+                crate::units::compact(gap_cells)
             ),
         ));
     }

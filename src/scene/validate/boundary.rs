@@ -59,7 +59,12 @@ pub(super) fn boundary(scene: &Scene, p: &mut Problems) {
                 p.finite(&format!("{base}.velocity"), *velocity, "in cm/s")
             }
             SideSpec::Inlet(i) => inlet(&base, i, p),
-            SideSpec::Outlet(o) => p.finite(&format!("{base}.pressure"), o.pressure, "in dyn/cm²"),
+            SideSpec::Outlet(o) => p.bounded(
+                &format!("{base}.pressure"),
+                o.pressure,
+                super::MAX_PRESSURE_DYN,
+                "dyn/cm² (1000 mmHg)",
+            ),
             SideSpec::Segmented { segments } => {
                 segmented(&scene.domain, name, &base, segments, p);
             }
@@ -131,10 +136,11 @@ fn segmented(d: &DomainSpec, side: &str, base: &str, segments: &[SegmentSpec], p
                 p.finite(&format!("{sp}.condition.velocity"), *velocity, "in cm/s")
             }
             SegmentCondition::Inlet(i) => inlet(&format!("{sp}.condition"), i, p),
-            SegmentCondition::Outlet(o) => p.finite(
+            SegmentCondition::Outlet(o) => p.bounded(
                 &format!("{sp}.condition.pressure"),
                 o.pressure,
-                "in dyn/cm²",
+                super::MAX_PRESSURE_DYN,
+                "dyn/cm² (1000 mmHg)",
             ),
         }
         spans.push((s.from, s.to, k));

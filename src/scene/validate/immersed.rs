@@ -223,7 +223,8 @@ fn driving(scene: &Scene, p: &mut Problems) {
 fn feedback(scene: &Scene, p: &mut Problems) {
     if let Some(f) = &scene.feedback {
         p.non_negative("feedback.beta", f.beta, "in cm²/(s·dyn/cm²)");
-        p.finite("feedback.pressure_scale", f.pressure_scale, "");
+        let limit = super::MAX_WAVEFORM_SCALE;
+        p.bounded("feedback.pressure_scale", f.pressure_scale, limit, "");
         if let Some(tau) = f.response_time {
             p.non_negative("feedback.response_time", tau, "in s");
         }

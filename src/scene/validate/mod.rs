@@ -76,7 +76,23 @@ impl Problems {
             self.range(path, value, &format!("a finite value {unit}"));
         }
     }
+
+    /// A finite value with `|value| ≤ limit`: for quantities whose absurd sizes pass as
+    /// finite and overflow only at run time (a pressure of 1e300, a waveform factor of 1e300).
+    pub(super) fn bounded(&mut self, path: &str, value: f64, limit: f64, unit: &str) {
+        if !(value.is_finite() && value.abs() <= limit) {
+            let limit = crate::units::compact(limit);
+            let expected = format!("a finite value with |x| ≤ {limit} {unit}");
+            self.range(path, value, expected.trim_end());
+        }
+    }
 }
+
+/// The largest pressure a scene may set, 1000 mmHg in dyn/cm²: ten times any blood pressure
+/// (`wall.initial_pressure` takes the same bound in mmHg).
+pub(super) const MAX_PRESSURE_DYN: f64 = 1000.0 * crate::units::DYN_PER_CM2_PER_MMHG;
+/// The largest factor a scene may put on a waveform.
+pub(super) const MAX_WAVEFORM_SCALE: f64 = 100.0;
 
 /// Checks a scene; an empty list means it is valid. The order of the checks is the order the
 /// problems are reported in.

@@ -110,8 +110,9 @@ fn outlet(outlets: &[OutletModelSpec], k: usize, p: &mut Problems) {
     let o = &outlets[k];
     outlet_name(outlets, k, p);
     outlet_extent(o, k, outlets.len() > 1, p);
-    p.finite(&key(k, "pressure_scale"), o.pressure_scale, "");
-    p.finite(&key(k, "p_ref_mmhg"), o.p_ref_mmhg, "in mmHg");
+    let scale_limit = super::MAX_WAVEFORM_SCALE;
+    p.bounded(&key(k, "pressure_scale"), o.pressure_scale, scale_limit, "");
+    p.bounded(&key(k, "p_ref_mmhg"), o.p_ref_mmhg, 1000.0, "in mmHg");
     if let Some(b) = o.backflow {
         if !(b.is_finite() && (0.0..=1.0).contains(&b)) {
             p.range(&key(k, "backflow"), b, "a value in [0, 1] (0.2 is usual)");
@@ -254,6 +255,26 @@ fn windkessel_outlet(o: &OutletModelSpec, k: usize, p: &mut Problems) {
                 Some(v) if f == "compliance" => p.positive(&key(k, f), v, "in cm²/(dyn/cm²)"),
                 Some(v) => p.positive(&key(k, f), v, "in dyn·s/cm⁴"),
             }
+        }
+        distal_time_constant(o, k, p);
+    }
+}
+
+/// The Windkessel's distal time constant `τ = R_d C`, at most 10⁶ s: each is finite alone at
+/// 1e300, but the periodic start-up's `e^{−T/τ}` and `R_d C` products overflow to NaN at t = 0.
+fn distal_time_constant(o: &OutletModelSpec, k: usize, p: &mut Problems) {
+    const MAX_TAU_S: f64 = 1e6;
+    if let (Some(c), Some(rd)) = (o.compliance, o.r_distal) {
+        let tau = c * rd;
+        if c > 0.0 && rd > 0.0 && (!tau.is_finite() || tau > MAX_TAU_S) {
+            p.push(
+                key(k, "compliance"),
+                format!(
+                    "{}: r_distal·compliance = {} s: expected a time constant ≤ 1e6 s (a cardiac cycle is about 1 s)",
+                    key(k, "compliance"),
+                    crate::units::compact(tau)
+                ),
+            );
         }
     }
 }
