@@ -133,15 +133,15 @@ fn projection_leaves_divergence_at_round_off() {
         let div = max_divergence(&grid, &solver.vel.u, &solver.vel.v);
         let scale = solver.vel.max_abs() / grid.h();
         assert!(div <= 1e-10 * scale, "max div {div:e} vs |u|/h = {scale:e}");
-        // The step takes max |u| on the gradient correction's pass and the ghost band: it
-        // must be the maximum over every stored value (the inlet's ghosts, 2g − interior,
-        // included).
-        assert_eq!(stats.max_velocity, solver.vel.max_abs());
+        // The step takes max |u| on the gradient correction's pass and the prescribed faces:
+        // it must be the maximum over every face (the inlet's ghosts, 2g − interior, are no
+        // face and are left out).
+        assert_eq!(stats.max_velocity, solver.vel.max_abs_on_faces());
     }
 }
 
-/// The step's max |u| (the guards' input, taken on the projection's pass and the ghost band)
-/// is the exact maximum over every stored value on a periodic box and a walled one, and a
+/// The step's max |u| (the guards' input, taken on the projection's pass and the prescribed
+/// faces) is the exact maximum over the faces on a periodic box and a walled one, and a
 /// non-finite value anywhere is reported as a non-finite step, not as a number.
 #[test]
 fn the_steps_max_velocity_is_exact_and_catches_non_finite_values() {
@@ -179,7 +179,7 @@ fn the_steps_max_velocity_is_exact_and_catches_non_finite_values() {
         solver.set_velocity(&vel);
         for _ in 0..5 {
             let stats = solver.step(1e-3, None, &bc).unwrap();
-            assert_eq!(stats.max_velocity, solver.vel.max_abs());
+            assert_eq!(stats.max_velocity, solver.vel.max_abs_on_faces());
         }
         for bad in [f64::NAN, f64::INFINITY] {
             let mut broken = FluidSolver::new(
@@ -272,4 +272,34 @@ fn the_fft_path_keeps_the_pressure_mean_at_round_off() {
         worst <= 1e-8 * pmax,
         "FFT against multigrid: {worst:e} of {pmax:e}"
     );
+}
+
+/// A lid moving at U over fluid at rest: its ghosts hold 2U − u, no velocity of the flow. The
+/// step's max |u| (which the CFL guard reads) must be the faces' — at most U — where counting
+/// the ghosts read ≈ 2U and stopped runs at a Δt `check` accepts (second adversarial round).
+#[test]
+fn a_moving_lid_s_ghosts_are_no_velocity_of_the_flow() {
+    let n = 16;
+    let grid = Grid::new([0.0, 1.0], [0.0, 1.0], [n, n], [false, false]);
+    let mut bc = BoundaryConditions::all_walls(n, n);
+    let lid = 5.0;
+    bc.north
+        .tangential_velocity
+        .iter_mut()
+        .for_each(|t| *t = lid);
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: 0.01,
+        convection: Some(ConvectionScheme::Upwind),
+        viscous: ViscousTreatment::Explicit,
+    };
+    let mut solver = FluidSolver::new(grid, bc.clone(), params, SolverParams::default()).unwrap();
+    let stats = solver.step(1e-4, None, &bc).unwrap();
+    assert!(solver.vel.max_abs() > 1.5 * lid, "the ghosts hold ≈ 2U");
+    assert!(
+        stats.max_velocity <= lid * (1.0 + 1e-12),
+        "max |u| {} over the lid speed {lid}",
+        stats.max_velocity
+    );
+    assert_eq!(stats.max_velocity, solver.vel.max_abs_on_faces());
 }

@@ -161,22 +161,30 @@ pub fn max_finite_magnitude(values: &[f64]) -> f64 {
     tail.chain(acc).fold(0.0, f64::max)
 }
 
-/// The largest [`finite_magnitude`] over the stored values that are not free faces (ghosts
-/// and prescribed faces, all within two columns of the normal ends and the two ghost rows):
-/// with the free faces' maximum from the pass that wrote them, the maximum over the whole
-/// array. It scans that perimeter band, O(n).
+/// The largest [`finite_magnitude`] over the prescribed faces (one column at each normal
+/// end), +∞ if any of those or of the ghosts around them (the outer ring) is not finite: with
+/// the free faces' maximum from the pass that wrote them, the maximum over all faces and the
+/// finite check of the whole array. It scans that perimeter band, O(n).
 pub fn max_magnitude_outside_free(a: &ArrayView2<f64>, f: &ComponentFrame) -> f64 {
     let (rows, cols) = (f.n_tang + 2, f.n_normal + 3);
     debug_assert_eq!(a.dim(), (rows, cols));
     let magnitude = |jj: usize, ii: usize| finite_magnitude(a[[jj, ii]]);
+    // The outer ring is ghosts: checked finite, but no velocity of the flow (a moving wall's
+    // ghost holds 2U − u, which tripped the CFL guard at a Δt `check` accepts).
+    let ghost = |jj: usize, ii: usize| {
+        if a[[jj, ii]].is_finite() {
+            0.0
+        } else {
+            f64::INFINITY
+        }
+    };
     let mut m = 0.0f64;
     for ii in 0..cols {
-        m = m.max(magnitude(0, ii)).max(magnitude(rows - 1, ii));
+        m = m.max(ghost(0, ii)).max(ghost(rows - 1, ii));
     }
     for jj in 1..rows - 1 {
-        for ii in [0, 1, cols - 2, cols - 1] {
-            m = m.max(magnitude(jj, ii));
-        }
+        m = m.max(ghost(jj, 0)).max(ghost(jj, cols - 1));
+        m = m.max(magnitude(jj, 1)).max(magnitude(jj, cols - 2));
     }
     m
 }

@@ -48,4 +48,19 @@ impl StaggeredVelocity {
     pub fn max_abs(&self) -> f64 {
         max_abs(&self.u).max(max_abs(&self.v))
     }
+
+    /// Largest |u|, |v| over the faces, ghosts left out (both components store their faces
+    /// inside one ring of ghosts), cm/s: the velocity a flow has. A moving wall's ghost holds
+    /// `2U − u` and read 8/3 of a lid's speed into `max_velocity` at rest.
+    pub fn max_abs_on_faces(&self) -> f64 {
+        let inner = |a: &FaceField| {
+            let (rows, cols) = a.dim();
+            if rows < 3 || cols < 3 {
+                return 0.0;
+            }
+            let faces = a.slice(ndarray::s![1..rows - 1, 1..cols - 1]);
+            faces.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+        };
+        inner(&self.u).max(inner(&self.v))
+    }
 }

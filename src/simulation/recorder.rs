@@ -213,7 +213,7 @@ impl Recorder {
             row,
             "{t:.9e},{:.9e},{:.9e},{div:.6e},{},{},",
             kinetic_energy(fluid),
-            fluid.vel.max_abs(),
+            fluid.vel.max_abs_on_faces(),
             s.pressure_cycles,
             s.helmholtz_cycles[0] + s.helmholtz_cycles[1],
         );
