@@ -129,8 +129,27 @@ pub(super) struct Variant {
     pub(super) overrides: Vec<String>,
 }
 
+/// The most variants one sweep makes: 10⁴ took 19 s and 10 000 scene files to plan, and a
+/// product of three 100-value axes (10⁶) ran for half an hour before a single run started.
+pub(super) const MAX_VARIANTS: usize = 10_000;
+
 /// The Cartesian product, the first `--vary` varying slowest.
 pub(super) fn variants(axes: &[Axis]) -> Result<Vec<Variant>, CliError> {
+    let count = axes
+        .iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+        .unwrap_or(usize::MAX);
+    if count > MAX_VARIANTS {
+        let sizes: Vec<String> = axes
+            .iter()
+            .map(|a| format!("{} ({})", a.key, a.values.len()))
+            .collect();
+        return Err(CliError::input(format!(
+            "--vary: {} makes {} variants, more than the {MAX_VARIANTS} one sweep runs; split the study into several sweeps",
+            sizes.join(" × "),
+            crate::units::compact(count as f64)
+        )));
+    }
     let mut combos: Vec<Vec<String>> = vec![Vec::new()];
     for a in axes {
         combos = combos
@@ -218,6 +237,27 @@ mod tests {
         assert!(split_values("1,").is_err());
         assert!(split_values("[1,2").is_err());
         assert!(split_values("\"a").is_err());
+    }
+
+    #[test]
+    fn a_product_over_the_cap_is_refused_before_it_is_built() {
+        let axis = |k: &str| {
+            parse_vary(&format!(
+                "{k}={}",
+                (0..100)
+                    .map(|i| i.to_string())
+                    .collect::<Vec<_>>()
+                    .join(",")
+            ))
+            .unwrap()
+        };
+        let axes = [axis("a.b"), axis("c.d"), axis("e.f")];
+        let err = variants(&axes).err().expect("10⁶ variants").message;
+        assert!(
+            err.contains("a.b (100) × c.d (100) × e.f (100) makes 1000000 variants"),
+            "{err}"
+        );
+        assert_eq!(variants(&axes[..2]).unwrap().len(), MAX_VARIANTS);
     }
 
     #[test]
