@@ -252,7 +252,10 @@ mod tests {
             .unwrap()
         };
         let axes = [axis("a.b"), axis("c.d"), axis("e.f")];
-        let err = variants(&axes).err().expect("10⁶ variants").message;
+        let Err(err) = variants(&axes) else {
+            panic!("10⁶ variants must be refused")
+        };
+        let err = err.message;
         assert!(
             err.contains("a.b (100) × c.d (100) × e.f (100) makes 1000000 variants"),
             "{err}"
