@@ -39,7 +39,9 @@ pub fn build(scene: &Scene, grid: &Grid) -> Result<Structures, (String, String)>
                     Some(c) => centerline_wall_curve(w, &wall, &c.columns, k),
                     None => wall_curve(w, &wall),
                 };
-                curves.push(curve.map_err(|e| ("vessel".to_string(), e))?);
+                let curve = curve.map_err(|e| ("vessel".to_string(), e))?;
+                preloaded_wall_in_domain(&curve, &wall, grid)?;
+                curves.push(curve);
             }
             Some(v)
         }
@@ -263,6 +265,41 @@ fn point_coefficients(
         }
     }
     c
+}
+
+/// A preloaded wall must start inside the domain: p₀/c_s of 35 mmHg on c_s = 70 dyn/cm³ put
+/// the walls at x = ±667 cm of a ±2 cm box, and the run went on as if nothing were wrong.
+fn preloaded_wall_in_domain(
+    curve: &Curve,
+    wall: &WallSpec,
+    grid: &Grid,
+) -> Result<(), (String, String)> {
+    if wall.initial_pressure == 0.0 {
+        return Ok(());
+    }
+    let (x1, y1) = (grid.x1(), grid.y1());
+    // A wall may end on the domain's edge (a periodic or an open vessel's ends).
+    let slack = 1e-9 * (grid.width() + grid.height());
+    let outside = curve.x.iter().find(|p| {
+        p[0] < grid.x0 - slack || p[0] > x1 + slack || p[1] < grid.y0 - slack || p[1] > y1 + slack
+    });
+    match outside {
+        None => Ok(()),
+        Some(p) => Err((
+            "wall.initial_pressure".to_string(),
+            format!(
+                "{} mmHg moves the wall by up to {} cm (p₀/c_s) to ({}, {}), outside the domain [{}, {}] × [{}, {}] cm: lower wall.initial_pressure or raise wall.stiffness",
+                crate::units::compact(wall.initial_pressure),
+                crate::units::compact(crate::units::mmhg_to_dyn(wall.initial_pressure) / wall.stiffness),
+                crate::units::compact(p[0]),
+                crate::units::compact(p[1]),
+                grid.x0,
+                x1,
+                grid.y0,
+                y1
+            ),
+        )),
+    }
 }
 
 /// The centerline vessel's preload: each arterial point moves by p₀/c_s along its wall's

@@ -515,3 +515,25 @@ fn the_frame_estimate_is_at_most_one_frame_per_step() {
         assert!(line.contains(steps), "fields_every = {every}: {line}");
     }
 }
+
+/// A preload p₀/c_s that moves the walls out of the domain (35 mmHg on c_s = 70 dyn/cm³:
+/// 667 cm in a ±2 cm box) passed `check` and ran to the end (second adversarial round).
+#[test]
+fn a_preload_that_moves_the_walls_out_of_the_domain_is_refused() {
+    let scene = "cases/normal_quick.toml";
+    let soft = [
+        "wall.stiffness=70",
+        "wall.reservoir_stiffness=3.5",
+        "time.dt=auto",
+    ];
+    refused(
+        scene,
+        &soft,
+        scene,
+        "wall.initial_pressure: 35 mmHg moves the wall by up to 666.61 cm",
+    );
+    // The same soft wall without the preload is a valid (slow) scene.
+    let mut unloaded = soft.to_vec();
+    unloaded.push("wall.initial_pressure=0");
+    accepted(scene, &unloaded);
+}
