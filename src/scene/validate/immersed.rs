@@ -85,18 +85,16 @@ fn wall(scene: &Scene, p: &mut Problems) {
     }
 }
 
-/// The largest initial transmural pressure accepted (mmHg): ten times a systolic pressure.
-const MAX_INITIAL_PRESSURE_MMHG: f64 = 1000.0;
-
 /// `wall.initial_pressure` and `wall.preload_taper` (docs/model.md A7): a finite pressure,
 /// and a taper no longer than the domain (a longer one never reaches the full preload).
 fn preload(scene: &Scene, w: &WallSpec, p: &mut Problems) {
     let pressure = w.initial_pressure;
-    if !(pressure.is_finite() && pressure.abs() <= MAX_INITIAL_PRESSURE_MMHG) {
+    let limit = super::MAX_PRESSURE_MMHG;
+    if !(pressure.is_finite() && pressure.abs() <= limit) {
         p.range(
             "wall.initial_pressure",
             pressure,
-            &format!("a finite value in mmHg, at most {MAX_INITIAL_PRESSURE_MMHG} in size"),
+            &format!("a finite value in mmHg, at most {limit} in size"),
         );
     }
     let longest = scene

@@ -88,9 +88,10 @@ impl Problems {
     }
 }
 
-/// The largest pressure a scene may set, 1000 mmHg in dyn/cm²: ten times any blood pressure
-/// (`wall.initial_pressure` takes the same bound in mmHg).
-pub(super) const MAX_PRESSURE_DYN: f64 = 1000.0 * crate::units::DYN_PER_CM2_PER_MMHG;
+/// The largest pressure a scene may set (mmHg): ten times a systolic pressure.
+pub(super) const MAX_PRESSURE_MMHG: f64 = 1000.0;
+/// The same in dyn/cm², for the keys given in CGS.
+pub(super) const MAX_PRESSURE_DYN: f64 = MAX_PRESSURE_MMHG * crate::units::DYN_PER_CM2_PER_MMHG;
 /// The largest factor a scene may put on a waveform.
 pub(super) const MAX_WAVEFORM_SCALE: f64 = 100.0;
 

@@ -112,7 +112,8 @@ fn outlet(outlets: &[OutletModelSpec], k: usize, p: &mut Problems) {
     outlet_extent(o, k, outlets.len() > 1, p);
     let scale_limit = super::MAX_WAVEFORM_SCALE;
     p.bounded(&key(k, "pressure_scale"), o.pressure_scale, scale_limit, "");
-    p.bounded(&key(k, "p_ref_mmhg"), o.p_ref_mmhg, 1000.0, "in mmHg");
+    let p_limit = super::MAX_PRESSURE_MMHG;
+    p.bounded(&key(k, "p_ref_mmhg"), o.p_ref_mmhg, p_limit, "in mmHg");
     if let Some(b) = o.backflow {
         if !(b.is_finite() && (0.0..=1.0).contains(&b)) {
             p.range(&key(k, "backflow"), b, "a value in [0, 1] (0.2 is usual)");
