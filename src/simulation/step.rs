@@ -63,11 +63,11 @@ impl LumenWatch {
         let ib = ib.filter(|ib| ib.structures.len() >= 2)?;
         // The reference shapes, not the current positions: a run resumed from a checkpoint
         // gets the same bound as the uninterrupted one.
-        let references = ib.structures.iter().map(|s| &s.curve.z[..]);
+        let references: Vec<_> = ib.structures.iter().map(|s| &s.curve.z[..]).collect();
         let mut keys = Vec::new();
-        // Once: the walls' smallest distance anywhere (cells as large as the domain, so every
-        // pair is compared).
-        let (initial, _, _) = super::lumen::closest_between(references, 2.0 * extent, &mut keys)?;
+        // Once: the walls' smallest distance anywhere (up to cells twice the domain's size).
+        let (initial, _, _) =
+            super::lumen::smallest_distance_between(&references, h, 2.0 * extent, &mut keys)?;
         let bound = super::lumen::closing_bound(initial, h);
         Some(LumenWatch { bound, keys })
     }
