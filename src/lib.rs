@@ -35,6 +35,7 @@ pub mod periodic_box;
 pub mod phase_times;
 pub mod plots;
 pub mod poisson_fft;
+pub mod proximity;
 pub mod resources;
 pub mod scenario;
 pub mod scene;

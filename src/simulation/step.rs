@@ -55,21 +55,22 @@ pub struct Simulation<'m> {
 /// Two walls closer than `bound` mean a closed lumen ([`super::lumen::closing_bound`]).
 struct LumenWatch {
     bound: f64,
-    keys: Vec<super::lumen::Key>,
+    keys: Vec<crate::proximity::Key>,
 }
 
 impl LumenWatch {
-    fn new(ib: Option<&IbSystem>, h: f64, extent: f64) -> Option<Self> {
+    fn new(ib: Option<&IbSystem>, h: f64) -> Option<Self> {
         let ib = ib.filter(|ib| ib.structures.len() >= 2)?;
         // The reference shapes, not the current positions: a run resumed from a checkpoint
         // gets the same bound as the uninterrupted one.
         let references: Vec<_> = ib.structures.iter().map(|s| &s.curve.z[..]).collect();
-        let mut keys = Vec::new();
-        // Once: the walls' smallest distance anywhere (up to cells twice the domain's size).
-        let (initial, _, _) =
-            super::lumen::smallest_distance_between(&references, h, 2.0 * extent, &mut keys)?;
+        // Once: the walls' smallest distance anywhere.
+        let (initial, _, _) = crate::proximity::smallest_distance_between(&references)?;
         let bound = super::lumen::closing_bound(initial, h);
-        Some(LumenWatch { bound, keys })
+        Some(LumenWatch {
+            bound,
+            keys: Vec::new(),
+        })
     }
 }
 
@@ -101,8 +102,7 @@ impl<'m> Simulation<'m> {
             fluid.set_velocity(&sample_velocity(grid, e.flow(), 0.0));
         }
         let ib = build_ib(model, &fluid)?;
-        let extent = (grid.x1() - grid.x0).hypot(grid.y1() - grid.y0);
-        let lumen = LumenWatch::new(ib.as_ref(), grid.h(), extent);
+        let lumen = LumenWatch::new(ib.as_ref(), grid.h());
         let has_body_force = body_force(model, 0.0).is_some();
         let force = (has_body_force || driver.drives()).then(|| StaggeredVelocity::zeros(grid));
         Ok(Simulation {
@@ -385,7 +385,7 @@ impl Simulation<'_> {
         let (ib, watch) = (self.ib.as_ref()?, self.lumen.as_mut()?);
         let bound = watch.bound;
         let walls = ib.structures.iter().map(|s| &s.curve.x[..]);
-        let (d, a, b) = super::lumen::closest_between(walls, bound, &mut watch.keys)?;
+        let (d, a, b) = crate::proximity::closest_between(walls, bound, &mut watch.keys)?;
         let (ca, cb) = (&ib.structures[a.0].curve, &ib.structures[b.0].curve);
         let (pa, pb) = (ca.x[a.1], cb.x[b.1]);
         let message = format!(
