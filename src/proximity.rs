@@ -10,6 +10,9 @@ use rstar::RTree;
 /// A point `k` of curve `curve`.
 pub type PointRef = (usize, usize);
 
+/// A point and where it is.
+type Located = (PointRef, [f64; 2]);
+
 /// One sorted entry: the point's cell, which point, and where it is.
 pub type Key = ([i64; 2], PointRef, [f64; 2]);
 
@@ -33,13 +36,13 @@ pub fn closest_between<'a>(
         }
     }
     // By cell, then by curve within a cell: a neighbour cell's later curves are a suffix.
-    keys.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+    keys.sort_unstable_by_key(|e| (e.0, e.1));
     let cell_of = |from: usize| {
         let cell = keys[from].0;
         from + keys[from..].partition_point(|e| e.0 == cell)
     };
     // The smallest squared distance: one square root for the answer, not one per pair.
-    let mut best: Option<(f64, (PointRef, [f64; 2]), (PointRef, [f64; 2]))> = None;
+    let mut best: Option<(f64, Located, Located)> = None;
     let mut start = 0;
     while start < keys.len() {
         let end = cell_of(start);
@@ -84,7 +87,7 @@ pub fn smallest_distance_between(curves: &[&[[f64; 2]]]) -> Option<(f64, PointRe
             RTree::bulk_load(indexed.map(|(k, p)| GeomWithData::new(*p, k)).collect())
         })
         .collect();
-    let mut best: Option<(f64, (PointRef, [f64; 2]), (PointRef, [f64; 2]))> = None;
+    let mut best: Option<(f64, Located, Located)> = None;
     for (a, pts) in curves.iter().enumerate() {
         for (b, tree) in trees.iter().enumerate().skip(a + 1) {
             for (k, p) in pts.iter().enumerate().filter(|(_, p)| finite(p)) {
