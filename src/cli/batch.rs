@@ -41,9 +41,15 @@ impl Status {
 pub(super) type RunResult = Result<serde_json::Value, (Status, String)>;
 
 /// How many runs go at once: `--jobs`, else one per core; at least one, at most one per run.
-pub(super) fn job_count(jobs: Option<u16>, runs: usize) -> usize {
-    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
-    jobs.map_or(available, usize::from).clamp(1, runs.max(1))
+/// Warns when the jobs that will actually start outnumber the cores.
+pub(super) fn job_count(jobs: Option<usize>, runs: usize) -> usize {
+    let count = jobs
+        .unwrap_or_else(super::threads::cores)
+        .clamp(1, runs.max(1));
+    if jobs.is_some() {
+        super::threads::warn_oversubscribed("--jobs", count);
+    }
+    count
 }
 
 /// Runs `runs[i].0` into the folder `runs[i].1`, `jobs` at a time. `done(i, k, result,

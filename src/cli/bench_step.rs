@@ -52,10 +52,10 @@ pub fn bench_step(args: &BenchStepArgs) -> Result<u8, CliError> {
     let (warmup, steps) = (args.warmup as usize, args.steps as usize);
     model.steps = warmup + steps;
     model.t_end = model.steps as f64 * model.dt;
-    let threads = args
-        .threads
-        .map(usize::from)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if let Some(n) = args.threads {
+        super::threads::warn_oversubscribed("--threads", n);
+    }
+    let threads = args.threads.unwrap_or_else(super::threads::cores);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

@@ -14,6 +14,7 @@ mod run;
 mod run_files;
 mod study;
 mod sweep;
+mod threads;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -107,9 +108,10 @@ pub struct BenchStepArgs {
     /// Untimed steps before the timed ones
     #[arg(long, value_name = "N", default_value_t = 3)]
     pub warmup: u32,
-    /// Worker threads for the solver [default: one per core]
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
-    pub threads: Option<u16>,
+    /// Worker threads for the solver, 1 to 256 (more than the cores is warned about)
+    /// [default: one per core]
+    #[arg(long, value_name = "N", value_parser = threads::parse_count)]
+    pub threads: Option<usize>,
     /// Override a scene value by its dotted path, e.g. --set ib.scheme=stiff (repeatable)
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -132,9 +134,10 @@ pub struct AccuracyArgs {
     /// Output folder (the scene runs go into DIR/runs/)
     #[arg(long, value_name = "DIR", default_value = "out/study-accuracy")]
     pub out: PathBuf,
-    /// Runs at the same time, each on one solver thread [default: one per core]
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
-    pub jobs: Option<u16>,
+    /// Runs at the same time, each on one solver thread, 1 to 256 (more than
+    /// the cores is warned about) [default: one per core]
+    #[arg(long, value_name = "N", value_parser = threads::parse_count)]
+    pub jobs: Option<usize>,
     /// No line per finished run
     #[arg(long, short)]
     pub quiet: bool,
@@ -156,9 +159,10 @@ pub struct RunArgs {
     /// was started with (OUT/scene.toml); the results equal the uninterrupted run's
     #[arg(long, value_name = "OUT", conflicts_with = "set")]
     pub resume: Option<PathBuf>,
-    /// Worker threads for the solver [default: one per core]
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
-    pub threads: Option<u16>,
+    /// Worker threads for the solver, 1 to 256 (more than the cores is warned about)
+    /// [default: one per core]
+    #[arg(long, value_name = "N", value_parser = threads::parse_count)]
+    pub threads: Option<usize>,
     /// Override a scene value by its dotted path, e.g. --set fluid.viscosity=0.25 (repeatable)
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -186,9 +190,10 @@ pub struct SweepArgs {
     /// Override a scene value in every variant, e.g. --set time.cycles=3 (repeatable)
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Variants run at the same time, each on one solver thread [default: one per core]
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
-    pub jobs: Option<u16>,
+    /// Variants run at the same time, each on one solver thread, 1 to 256 (more than
+    /// the cores is warned about) [default: one per core]
+    #[arg(long, value_name = "N", value_parser = threads::parse_count)]
+    pub jobs: Option<usize>,
     /// Output folder: one subfolder per variant and sweep.csv [default: out/<scene name>-sweep/]
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -217,9 +222,10 @@ pub struct CompareArgs {
     /// Override a value in every scene given, e.g. --set time.cycles=2 (repeatable)
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Scenes run at the same time, each on one solver thread [default: one per core]
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
-    pub jobs: Option<u16>,
+    /// Scenes run at the same time, each on one solver thread, 1 to 256 (more than
+    /// the cores is warned about) [default: one per core]
+    #[arg(long, value_name = "N", value_parser = threads::parse_count)]
+    pub jobs: Option<usize>,
     /// Only warnings, errors and unsuccessful runs on stderr
     #[arg(long, short)]
     pub quiet: bool,

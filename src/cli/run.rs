@@ -154,10 +154,11 @@ fn execute(
     }
 }
 
-fn start_threads(threads: Option<u16>) -> Result<(), CliError> {
+fn start_threads(threads: Option<usize>) -> Result<(), CliError> {
     if let Some(n) = threads {
+        super::threads::warn_oversubscribed("--threads", n);
         rayon::ThreadPoolBuilder::new()
-            .num_threads(usize::from(n))
+            .num_threads(n)
             .build_global()
             .map_err(|e| CliError::failed(format!("cannot start {n} threads: {e}")))?;
     }

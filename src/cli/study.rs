@@ -5,18 +5,18 @@ use crate::study::{accuracy, AccuracyOptions};
 
 pub fn study(cmd: &StudyCommand) -> Result<u8, CliError> {
     let StudyCommand::Accuracy(args) = cmd;
-    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut command = String::from("ibvessel study accuracy");
     if args.quick {
         command.push_str(" --quick");
     }
     if let Some(j) = args.jobs {
         command.push_str(&format!(" --jobs {j}"));
+        super::threads::warn_oversubscribed("--jobs", j);
     }
     let opts = AccuracyOptions {
         quick: args.quick,
         out: args.out.clone(),
-        jobs: args.jobs.map_or(available, usize::from),
+        jobs: args.jobs.unwrap_or_else(super::threads::cores),
         verbose: !args.quiet,
         command,
     };

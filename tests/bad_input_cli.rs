@@ -1,0 +1,110 @@
+//! Command-line edges: thread counts (`--threads`, `--jobs`) from 1 to the cap, warned about
+//! above the cores.
+
+mod common;
+use common::*;
+
+use std::process::Output;
+
+const CHANNEL: &str = "cases/flows/poiseuille_body_force.toml";
+/// 10 steps of a 16 × 4 channel.
+const SHORT: [&str; 4] = ["--set", "time.end=0.25", "--set", "output.fields=false"];
+
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Exit 2, no panic, and the error contains every one of `parts`.
+fn assert_refused(what: &str, out: &Output, parts: &[&str]) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
+    assert!(err.starts_with("error: "), "{what}: {err}");
+    for part in parts {
+        assert!(err.contains(part), "{what}: wanted {part:?} in {err}");
+    }
+    assert!(!err.contains("panicked"), "{what}: {err}");
+}
+
+#[test]
+fn every_thread_count_flag_takes_one_to_the_cap() {
+    let commands: [&[&str]; 5] = [
+        &["run", "--threads"],
+        &["bench", "step", "--threads"],
+        &[
+            "sweep",
+            CHANNEL,
+            "--vary",
+            "fluid.viscosity=0.1,0.2",
+            "--jobs",
+        ],
+        &["compare", CHANNEL, "--jobs"],
+        &["study", "accuracy", "--jobs"],
+    ];
+    for command in commands {
+        let flag = command[command.len() - 1];
+        let with = |n: &str| ibvessel(&[command, &[n]].concat());
+        assert_refused(&format!("{command:?} 0"), &with("0"), &[flag, "from 1 to"]);
+        assert_refused(
+            &format!("{command:?} two"),
+            &with("two"),
+            &[flag, "whole number"],
+        );
+        // 65 535 was the old limit: accepted, and that many threads started.
+        assert_refused(
+            &format!("{command:?} 65535"),
+            &with("65535"),
+            &[flag, "above the cap of"],
+        );
+        if cores() < 1000 {
+            assert_refused(
+                &format!("{command:?} 1000"),
+                &with("1000"),
+                &[flag, "above the cap of 256 threads"],
+            );
+        }
+    }
+}
+
+#[test]
+fn more_threads_than_cores_run_with_one_warning() {
+    let tmp = tempfile::tempdir().unwrap();
+    let n = (cores() + 1).to_string();
+    let run = |threads: &str, out: &str| {
+        let dir = tmp.path().join(out);
+        let args = ["run", CHANNEL, "--threads", threads, "--quiet", "--out"];
+        ibvessel(&[&args[..], &[path(&dir)], &SHORT].concat())
+    };
+    let o = run(&n, "over");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let warning = format!(
+        "warning: --threads {n}: more than this machine's {}",
+        cores()
+    );
+    assert_eq!(err.matches(&warning).count(), 1, "{err}");
+    let o = run(&cores().to_string(), "fits");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+
+    // --jobs: the jobs that start (one per variant at most) are what counts.
+    let values: Vec<String> = (1..=cores() + 1).map(|i| format!("0.{i}")).collect();
+    let vary = format!("fluid.viscosity={}", values.join(","));
+    let sweep = tmp.path().join("sweep");
+    let args = ["sweep", CHANNEL, "--vary", &vary, "--jobs", &n, "--quiet"];
+    let o = ibvessel(&[&args[..], &["--out", path(&sweep)], &SHORT].concat());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert_eq!(err.matches("warning: --jobs").count(), 1, "{err}");
+    let args = [
+        "sweep",
+        CHANNEL,
+        "--vary",
+        "fluid.viscosity=0.1",
+        "--jobs",
+        &n,
+    ];
+    let one = tmp.path().join("one");
+    let o = ibvessel(&[&args[..], &["--quiet", "--out", path(&one)], &SHORT].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+}
