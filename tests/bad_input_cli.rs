@@ -1,10 +1,13 @@
 //! Command-line edges: thread counts (`--threads`, `--jobs`) from 1 to the cap, warned about
-//! above the cores.
+//! above the cores; `run --resume` on a run that already finished.
 
 mod common;
 use common::*;
 
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 use std::process::Output;
+use std::time::SystemTime;
 
 const CHANNEL: &str = "cases/flows/poiseuille_body_force.toml";
 /// 10 steps of a 16 × 4 channel.
@@ -107,4 +110,72 @@ fn more_threads_than_cores_run_with_one_warning() {
     let o = ibvessel(&[&args[..], &["--quiet", "--out", path(&one)], &SHORT].concat());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+}
+
+/// Every file below `dir` with its bytes and modification time.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, (Vec<u8>, SystemTime)> {
+    let mut files = BTreeMap::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let p = entry.unwrap().path();
+            if p.is_dir() {
+                todo.push(p);
+            } else {
+                let modified = std::fs::metadata(&p).unwrap().modified().unwrap();
+                files.insert(p.clone(), (std::fs::read(&p).unwrap(), modified));
+            }
+        }
+    }
+    files
+}
+
+/// The embedded default scene, 100 steps with checkpoints at steps 50 and 75, into `dir`.
+fn finished_run(dir: &Path) {
+    let o = ibvessel(&[
+        "run",
+        "--set",
+        "time.cycles=0.02",
+        "--checkpoint-every",
+        "0.005",
+        "--threads",
+        "1",
+        "--quiet",
+        "--out",
+        path(dir),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn resuming_a_finished_run_says_so_and_touches_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("done");
+    finished_run(&dir);
+    let before = snapshot(&dir);
+    assert!(before
+        .keys()
+        .any(|p| p.extension() == Some("ckpt".as_ref())));
+    for quiet in [&[][..], &["--quiet"]] {
+        let o = ibvessel(&[&["run", "--resume", path(&dir)], quiet].concat());
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(0), "{err}");
+        for part in [
+            path(&dir),
+            "already complete",
+            "step 100 of 100",
+            "t = 0.02 s",
+        ] {
+            assert!(err.contains(part), "wanted {part:?} in {err}");
+        }
+        assert!(!err.contains("resuming"), "{err}");
+        assert!(snapshot(&dir) == before, "the finished run's files changed");
+    }
+
+    // A run killed (SIGKILL) after its last checkpoint left no summary: it resumes as before.
+    std::fs::remove_file(dir.join("summary.json")).unwrap();
+    let o = ibvessel(&["run", "--resume", path(&dir), "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    assert!(summary.contains("\"resumed_from_step\": 75"), "{summary}");
 }

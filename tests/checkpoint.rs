@@ -163,7 +163,8 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
-/// A run with checkpoints; its folder copied and the newest checkpoint dropped, so the copy
+/// A run with checkpoints; its folder copied, the newest checkpoint and the summary dropped
+/// (a run killed after the first checkpoint: a finished one is not resumed), so the copy
 /// resumes from the one before (the rows and frames written after it must be replaced, not
 /// duplicated); the resumed copy (on two threads) equals the run.
 fn resumed_equals_uninterrupted(args: &[&str], every: &str) {
@@ -174,6 +175,7 @@ fn resumed_equals_uninterrupted(args: &[&str], every: &str) {
     assert_eq!(kept.len(), 2, "the last two checkpoints are kept: {kept:?}");
     copy_dir(&a, &b);
     std::fs::remove_file(b.join("checkpoints").join(kept[1].file_name().unwrap())).unwrap();
+    std::fs::remove_file(b.join("summary.json")).unwrap();
     run_ok(&["run", "--resume", path(&b), "--quiet", "--threads", "2"]);
     assert_same_results(&a, &b);
     let log = std::fs::read_to_string(b.join("log.txt")).unwrap();
@@ -397,6 +399,8 @@ fn folders_that_cannot_be_resumed_are_refused() {
     let dir = tmp.path().join("fallback");
     copy_dir(&good, &dir);
     std::fs::write(dir.join("checkpoints").join(newest_name), &bytes[..50]).unwrap();
+    // Killed while writing it: no summary (a finished run is not resumed).
+    std::fs::remove_file(dir.join("summary.json")).unwrap();
     let out = ibvessel(&["run", "--resume", path(&dir)]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(

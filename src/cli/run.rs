@@ -54,6 +54,16 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
 fn resume(args: &RunArgs, dir: &Path) -> Result<u8, CliError> {
     let (c, path, note) = checkpoint::latest(dir).map_err(CliError::input)?;
     let model = model_of_checkpoint(dir, &path, &c)?;
+    if let Some((steps, t_end)) = completed(dir, &model) {
+        // Resuming would recompute the stretch after the last checkpoint and rewrite the
+        // finished run's files for nothing; shown even when quiet, as the only output.
+        crate::say_stderr!(
+            "ibvessel: {}: the run is already complete (step {steps} of {}, t = {t_end} s; summary.json status \"ok\"): nothing to resume, the folder is left as it is",
+            dir.display(),
+            model.steps
+        );
+        return Ok(0);
+    }
     crate::resources::guard(&model, dir, args.force).map_err(CliError::input)?;
     let resuming = format!(
         "ibvessel: resuming {} ({}) from {} at step {} of {} (t = {:.6} s)",
@@ -77,6 +87,18 @@ fn echo(quiet: bool) -> Echo {
     } else {
         Echo::Everything
     }
+}
+
+/// The steps and end time of the run in `dir` when its `summary.json` says it finished
+/// (`"status": "ok"`) all the steps `model` asks for; `None` (resume) for a run interrupted,
+/// stopped by a guard, cut short of the scene's end, or without a readable summary.
+fn completed(dir: &Path, model: &Model) -> Option<(u64, f64)> {
+    let text = crate::input_file::read_text(crate::output::RunFolder::new(dir).summary()).ok()?;
+    let summary: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let steps = summary.get("steps")?.as_u64()?;
+    let t_end = summary.get("t_end")?.as_f64()?;
+    let ok = summary.get("status")?.as_str()? == "ok";
+    (ok && steps >= model.steps as u64).then_some((steps, t_end))
 }
 
 /// The model a checkpoint was written for, rebuilt from OUT/scene.toml; refused when that file
