@@ -1,5 +1,6 @@
 //! Command-line edges: thread counts (`--threads`, `--jobs`) from 1 to the cap, warned about
-//! above the cores; `run --resume` on a run that already finished.
+//! above the cores; `run --resume` on a run that already finished; `sweep --collect` with a
+//! broken `summary.json` in a variant's folder.
 
 mod common;
 use common::*;
@@ -178,4 +179,63 @@ fn resuming_a_finished_run_says_so_and_touches_nothing() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     assert!(summary.contains("\"resumed_from_step\": 75"), "{summary}");
+}
+
+/// Emits a sweep of three channel variants into `dir` and runs each as its Slurm task would.
+fn emitted_and_run(dir: &Path) -> [String; 3] {
+    let vary = "fluid.viscosity=0.1,0.2,0.3";
+    let args = ["sweep", CHANNEL, "--vary", vary, "--emit-slurm", path(dir)];
+    let o = ibvessel(&[&args[..], &["--quiet"], &SHORT].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let names = ["0.1", "0.2", "0.3"].map(|v| format!("fluid.viscosity={v}"));
+    for name in &names {
+        let scene = dir.join("scenes").join(format!("{name}.toml"));
+        let out = dir.join("runs").join(name);
+        let o = ibvessel(&["run", path(&scene), "--out", path(&out), "--quiet"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    names
+}
+
+#[test]
+fn collect_names_a_broken_summary_and_why_and_goes_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("cluster");
+    let names = emitted_and_run(&dir);
+    let summary = |i: usize| dir.join("runs").join(&names[i]).join("summary.json");
+    // Cut as a task killed while writing it (outside write_atomic: a copy, a full disk).
+    let text = std::fs::read_to_string(summary(1)).unwrap();
+    std::fs::write(summary(1), &text[..text.len() / 2]).unwrap();
+    std::fs::write(summary(2), "[1, 2]").unwrap();
+    for quiet in [&[][..], &["--quiet"]] {
+        let o = ibvessel(&[&["sweep", "--collect", path(&dir)], quiet].concat());
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let cut = format!("{}: cannot parse the run summary: ", path(&summary(1)));
+        assert!(err.contains(&cut), "{err}");
+        assert!(
+            err.contains(" at line ") && err.contains(" column "),
+            "{err}"
+        );
+        let list = format!(
+            "{}: not a run summary (expected a JSON object)",
+            path(&summary(2))
+        );
+        assert!(err.contains(&list), "{err}");
+        assert!(err.contains("1 ok, 2 failed of 3 variants"), "{err}");
+        let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+        let status: Vec<&str> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(1).unwrap())
+            .collect();
+        assert_eq!(status, ["ok", "failed", "failed"], "{csv}");
+    }
+    // Not text at all: the read error, with the file.
+    std::fs::write(summary(1), [0xff, 0xfe, 0x00]).unwrap();
+    let o = ibvessel(&["sweep", "--collect", path(&dir), "--quiet"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let unreadable = format!("{}: cannot read the run summary: ", path(&summary(1)));
+    assert!(err.contains(&unreadable), "{err}");
 }

@@ -252,9 +252,14 @@ pub(super) fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
         .iter()
         .map(|v| {
             let run = dir.join("runs").join(&v.name);
-            let (status, summary) = collected(&run);
-            if status != Status::Ok && !quiet {
-                crate::say_stderr!("ibvessel sweep: {}: {}", v.name, status.as_str());
+            let (status, summary, why) = collected(&run);
+            match why {
+                // A broken result is an error of that variant: shown even when quiet.
+                Some(why) => crate::say_stderr!("ibvessel sweep: {}: failed: {why}", v.name),
+                None if status != Status::Ok && !quiet => {
+                    crate::say_stderr!("ibvessel sweep: {}: {}", v.name, status.as_str())
+                }
+                None => {}
             }
             Row {
                 values: v.values.clone(),
@@ -276,27 +281,44 @@ fn status_of(summary: &serde_json::Value) -> Status {
     }
 }
 
-/// The outcome of one task from what it left in its folder.
-fn collected(run: &Path) -> (Status, Option<serde_json::Value>) {
-    if let Ok(text) = crate::input_file::read_text(crate::output::RunFolder::new(run).summary()) {
-        return match serde_json::from_str(&text) {
-            Ok(summary) => match status_of(&summary) {
-                Status::Ok => (Status::Ok, Some(summary)),
-                other => (other, None),
-            },
-            Err(_) => (Status::Failed, None),
-        };
-    }
-    match crate::input_file::read_text(run.join("exit_code")) {
-        Err(_) => (Status::Missing, None),
-        Ok(_) => {
-            let log = crate::input_file::read_text(run.join("run.log")).unwrap_or_default();
-            if log.contains(UNSTABLE_MARKER) {
-                (Status::Unstable, None)
-            } else {
-                (Status::Failed, None)
+/// The outcome of one task from what it left in its folder, and for a `summary.json` that
+/// cannot be read or parsed (a task killed while it was written, a full disk) why, naming
+/// the file: the row is then `failed`.
+fn collected(run: &Path) -> (Status, Option<serde_json::Value>, Option<String>) {
+    let path = crate::output::RunFolder::new(run).summary();
+    let broken = |why: String| {
+        let why = format!("{}: {why}", path.display());
+        (Status::Failed, None, Some(why))
+    };
+    match crate::input_file::read_text(&path) {
+        Ok(text) => match serde_json::from_str::<serde_json::Value>(&text) {
+            Ok(summary) if !summary.is_object() => {
+                broken("not a run summary (expected a JSON object)".into())
             }
+            Ok(summary) => match status_of(&summary) {
+                Status::Ok => (Status::Ok, Some(summary), None),
+                other => (other, None, None),
+            },
+            Err(e) => broken(format!("cannot parse the run summary: {e}")),
+        },
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            broken(format!("cannot read the run summary: {e}"))
         }
+        Err(_) => (ended_without_summary(run), None, None),
+    }
+}
+
+/// A task that left no `summary.json`: `missing` until its `exit_code` is written, then
+/// `unstable` when its `run.log` says so, else `failed`.
+fn ended_without_summary(run: &Path) -> Status {
+    if crate::input_file::read_text(run.join("exit_code")).is_err() {
+        return Status::Missing;
+    }
+    let log = crate::input_file::read_text(run.join("run.log")).unwrap_or_default();
+    if log.contains(UNSTABLE_MARKER) {
+        Status::Unstable
+    } else {
+        Status::Failed
     }
 }
 
