@@ -26,13 +26,14 @@ pub fn build(scene: &Scene, grid: &Grid) -> Result<Structures, (String, String)>
     let h = grid.h();
     let mut curves = Vec::new();
     for (k, s) in scene.structures.iter().enumerate() {
-        curves.push(structure_curve(s, h).map_err(|e| (format!("structures.{k}"), e))?);
+        curves
+            .push(structure_curve(s, h).map_err(|(key, e)| (format!("structures.{k}.{key}"), e))?);
     }
     let vessel = match &scene.vessel {
         Some(spec) => {
             let regions = scene.regions.clone().unwrap_or_default();
-            let v = Vessel::build(spec, &regions, h)
-                .map_err(|e| ("vessel".to_string(), e.to_string()))?;
+            let v =
+                Vessel::build(spec, &regions, h).map_err(|e| (vessel_key(&e), e.to_string()))?;
             let wall = scene.wall.clone().unwrap_or_default();
             for (k, w) in [&v.walls.left, &v.walls.right].into_iter().enumerate() {
                 let curve = match &v.centerline {
@@ -80,10 +81,22 @@ fn shape_curve(name: &str, shape: &CurveShapeSpec, ds: f64) -> Result<Curve, Str
     })
 }
 
-fn structure_curve(s: &StructureSpec, h: f64) -> Result<Curve, String> {
+/// The scene key a vessel build error is about: its spec key, or the centerline file.
+fn vessel_key(e: &crate::vessel::VesselError) -> String {
+    match e {
+        crate::vessel::VesselError::InvalidSpec { key, .. } => key.clone(),
+        crate::vessel::VesselError::Centerline { .. } => "vessel.centerline".to_string(),
+    }
+}
+
+/// A `[[structures]]` entry's curve; an error is `(its key, message)`.
+fn structure_curve(s: &StructureSpec, h: f64) -> Result<Curve, (&'static str, String)> {
     let ds = s.ds.unwrap_or(0.5 * h);
     if !(ds.is_finite() && ds > 0.0) {
-        return Err(format!("ds = {ds}: expected a positive spacing in cm"));
+        return Err((
+            "ds",
+            format!("ds = {ds}: expected a positive spacing in cm"),
+        ));
     }
     for (key, v) in [
         ("stiffness", s.stiffness),
@@ -93,15 +106,17 @@ fn structure_curve(s: &StructureSpec, h: f64) -> Result<Curve, String> {
         ("mass", s.mass),
     ] {
         if !(v.is_finite() && v >= 0.0) {
-            return Err(format!("{key} = {v}: expected a finite value ≥ 0"));
+            return Err((key, format!("{key} = {v}: expected a finite value ≥ 0")));
         }
     }
     if !(s.rest_ratio.is_finite() && s.rest_ratio > 0.0) {
-        return Err(format!("rest_ratio = {}: expected > 0", s.rest_ratio));
+        let message = format!("rest_ratio = {}: expected > 0", s.rest_ratio);
+        return Err(("rest_ratio", message));
     }
-    let mut curve = shape_curve(&s.name, &s.shape, ds)?;
+    let mut curve = shape_curve(&s.name, &s.shape, ds).map_err(|e| ("shape", e))?;
     if let Some(reference) = &s.reference {
-        let z = reference_curve(&s.name, reference, ds, curve.len())?;
+        let z =
+            reference_curve(&s.name, reference, ds, curve.len()).map_err(|e| ("reference", e))?;
         curve.z = z.x;
     }
     Ok(curve.with_uniform(SegmentCoefficients {

@@ -107,7 +107,7 @@ impl InletFaces {
         rho: f64,
         mu: f64,
         harmonics: usize,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, super::ParameterError> {
         let (gx, gw) = gauss_legendre(FACE_QUADRATURE);
         // ∫ over the face ∩ lumen of g(s), divided by h.
         let average = |k: usize, g: &dyn Fn(f64) -> Complex64| -> Complex64 {
@@ -130,8 +130,7 @@ impl InletFaces {
         let time = match profile {
             AveragedProfile::Parabolic => InletTime::Centre(centre.clone()),
             AveragedProfile::Womersley => {
-                let w = WomersleyInlet::from_center_velocity(centre, r, rho, mu, harmonics)
-                    .map_err(|e| e.to_string())?;
+                let w = WomersleyInlet::from_center_velocity(centre, r, rho, mu, harmonics)?;
                 let n = w.modes().len();
                 let table = faces
                     .clone()

@@ -266,7 +266,8 @@ pub fn fit_to_waveform(
         }
     }
     best.ok_or_else(|| ParameterError {
-        name: "pressure".into(),
+        // Not a scene key: the caller names the outlet's `fit`, this says which value failed.
+        name: "the target's pulse pressure".into(),
         value: target_pulse,
         reason: "no RCR model reproduces this pulse pressure for the given flow".into(),
     })

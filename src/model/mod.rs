@@ -96,16 +96,26 @@ pub struct Model {
     velocity_scale: f64,
 }
 
-/// A located error for a problem found while resolving (no position: the key names it).
-fn resolve_error(origin: &str, key: &str, message: impl std::fmt::Display) -> SceneError {
-    SceneError {
-        diagnostics: vec![Diagnostic {
-            source: origin.to_string(),
-            position: None,
-            message: format!("{key}: {message}"),
-            hint: None,
-        }],
-    }
+/// A problem found while resolving, located like a validation problem: the file's line of
+/// `key` (of its table when the key took its default), or the `--set` that gave it. A message
+/// that already starts with its key (`inlet.harmonics = 30: …`) is not prefixed again.
+fn resolve_error(loaded: &LoadedScene, key: &str, message: impl std::fmt::Display) -> SceneError {
+    let message = message.to_string();
+    let message = if message.starts_with(key) {
+        message
+    } else {
+        format!("{key}: {message}")
+    };
+    crate::scene::locate_key(loaded, &loaded.overrides, key, message)
+}
+
+/// A validation problem found again here (a hand-built [`LoadedScene`]), located as the
+/// loader locates it.
+fn located_problem(loaded: &LoadedScene, p: crate::scene::validate::Problem) -> Diagnostic {
+    let e = crate::scene::locate_key(loaded, &loaded.overrides, &p.path, p.message);
+    let mut d = e.diagnostics.into_iter().next().expect("one diagnostic");
+    d.hint = p.hint;
+    d
 }
 
 impl Model {
@@ -113,18 +123,12 @@ impl Model {
     /// smuggle in values that would make the solver panic.
     pub fn from_scene(loaded: &LoadedScene) -> Result<Model, SceneError> {
         let scene = &loaded.scene;
-        let origin = loaded.origin.as_str();
         let problems = validate(scene);
         if !problems.is_empty() {
             return Err(SceneError {
                 diagnostics: problems
                     .into_iter()
-                    .map(|p| Diagnostic {
-                        source: origin.to_string(),
-                        position: None,
-                        message: p.message,
-                        hint: p.hint,
-                    })
+                    .map(|p| located_problem(loaded, p))
                     .collect(),
             });
         }
@@ -132,7 +136,7 @@ impl Model {
             TimeStep::Fixed(dt) => {
                 let mut model = Self::assemble(loaded, dt)?;
                 time_step::limits_are_numbers(&model)
-                    .map_err(|(key, e)| resolve_error(origin, &key, e))?;
+                    .map_err(|(key, e)| resolve_error(loaded, &key, e))?;
                 model.dt_choice = time_step::fixed_choice(&model);
                 Ok(model)
             }
@@ -140,9 +144,9 @@ impl Model {
                 // The limits `dt = "auto"` scales do not depend on dt: any provisional step.
                 let provisional = Self::assemble(loaded, t_end(&scene.time).unwrap_or(1.0))?;
                 time_step::limits_are_numbers(&provisional)
-                    .map_err(|(key, e)| resolve_error(origin, &key, e))?;
+                    .map_err(|(key, e)| resolve_error(loaded, &key, e))?;
                 let choice = time_step::choose_auto(&provisional)
-                    .map_err(|e| resolve_error(origin, "time.dt", e))?;
+                    .map_err(|e| resolve_error(loaded, "time.dt", e))?;
                 let mut model = Self::assemble(loaded, choice.dt)?;
                 model.dt_choice = choice;
                 Ok(model)
@@ -165,7 +169,7 @@ impl Model {
             effects.append(&mut side_effects);
         }
         let open_boundary = crate::open_vessel::resolve(scene, &grid, origin)
-            .map_err(|(key, message)| resolve_error(origin, &key, message))?;
+            .map_err(|(key, message)| resolve_error(loaded, &key, message))?;
         if let Some(o) = &open_boundary {
             o.apply_sides(&grid, &mut bc);
             effects.extend(open::open_effects(o, &grid, &scene.fluid));
@@ -173,11 +177,11 @@ impl Model {
         let t_end = t_end(&scene.time).unwrap_or(dt);
         let steps = ((t_end / dt) - 1e-9).ceil().max(1.0) as usize;
         let structures = crate::structures::build(scene, &grid)
-            .map_err(|(key, message)| resolve_error(origin, &key, message))?;
+            .map_err(|(key, message)| resolve_error(loaded, &key, message))?;
         let ib = IbParams::from_scene(scene, grid.h(), dt);
         let visibility = structures::saw_tooth_visibilities(&ib, &grid, &bc, &structures);
         structures::check_stiff_mobility(&ib, &visibility, &structures)
-            .map_err(|message| resolve_error(origin, "ib.stiff_mobility", message))?;
+            .map_err(|message| resolve_error(loaded, "ib.stiff_mobility", message))?;
         effects.extend(structures::structure_effects(
             scene.fluid.density,
             &ib,
@@ -187,7 +191,7 @@ impl Model {
         ));
         let stiff_point_smoothing = structures::stiff_point_smoothing(&ib, &visibility);
         let (inlet_waveform, pressure_waveform) =
-            resolve_waveforms(scene, origin, open_boundary.as_ref())?;
+            resolve_waveforms(loaded, open_boundary.as_ref())?;
         let scenario = resolve_scenario(
             scene,
             &grid,
@@ -196,7 +200,7 @@ impl Model {
             &inlet_waveform,
             &pressure_waveform,
         )
-        .map_err(|e| resolve_error(origin, "inlet", e))?;
+        .map_err(|e| resolve_error(loaded, &e.name, &e))?;
         effects.extend(box_effects(scene, &scenario));
         let solver = solver_params(scene, &grid);
         let mut model = Model {
@@ -322,12 +326,12 @@ impl Model {
 
 fn resolve_grid(scene: &Scene) -> Grid {
     let b = &scene.boundary;
-    let periodic_x = matches!(b.west, SideSpec::Periodic);
+    let periodic_x = matches!(b.west, SideSpec::Periodic {});
     let is_open = scene
         .vessel
         .as_ref()
         .is_some_and(|v| v.layout == crate::vessel::VesselLayout::Open);
-    let periodic_y = matches!(b.south, SideSpec::Periodic) && !is_open;
+    let periodic_y = matches!(b.south, SideSpec::Periodic {}) && !is_open;
     let d = &scene.domain;
     Grid::new(d.x, d.y, d.cells, [periodic_x, periodic_y])
 }
@@ -366,14 +370,14 @@ type Waveforms = (
 
 /// The inlet centre-velocity and target-pressure waveforms, scaled.
 fn resolve_waveforms(
-    scene: &Scene,
-    origin: &str,
+    loaded: &LoadedScene,
     open: Option<&crate::open_vessel::OpenBoundary>,
 ) -> Result<Waveforms, SceneError> {
+    let (scene, origin) = (&loaded.scene, loaded.origin.as_str());
     let inlet_waveform = match &scene.driving {
-        Some(d) if d.desired == crate::scene::DesiredVelocity::Waveform => Some(
+        Some(d) if matches!(d.desired, crate::scene::DesiredVelocity::Waveform {}) => Some(
             crate::waveforms::load(&d.inlet_waveform, origin, Quantity::Velocity)
-                .map_err(|e| resolve_error(origin, "driving.inlet_waveform", e))?
+                .map_err(|e| resolve_error(loaded, "driving.inlet_waveform", e))?
                 .scaled(d.velocity_scale),
         ),
         _ => None,
@@ -381,7 +385,7 @@ fn resolve_waveforms(
     let pressure_waveform = match &scene.feedback {
         Some(f) => Some(
             crate::waveforms::load(&f.pressure_waveform, origin, Quantity::Pressure)
-                .map_err(|e| resolve_error(origin, "feedback.pressure_waveform", e))?
+                .map_err(|e| resolve_error(loaded, "feedback.pressure_waveform", e))?
                 .scaled(f.pressure_scale * crate::units::DYN_PER_CM2_PER_MMHG),
         ),
         // The open vessel's target is its first outlet's (diagnostic `p_target`).
@@ -399,7 +403,7 @@ fn resolve_scenario(
     open: Option<crate::open_vessel::OpenBoundary>,
     inlet: &Option<crate::boundary::waveform::Waveform>,
     pressure: &Option<crate::boundary::waveform::Waveform>,
-) -> Result<Scenario, String> {
+) -> Result<Scenario, crate::boundary::ParameterError> {
     let Some(vessel) = structures.vessel.clone() else {
         return Ok(Scenario::Plain);
     };
@@ -432,7 +436,7 @@ fn box_effects(scene: &Scene, scenario: &Scenario) -> Vec<Effect> {
         out.push(Effect::Driving {
             alpha: d.alpha,
             desired: match &d.desired {
-                crate::scene::DesiredVelocity::Waveform => {
+                crate::scene::DesiredVelocity::Waveform {} => {
                     format!("the inlet waveform {}", d.inlet_waveform)
                 }
                 crate::scene::DesiredVelocity::Womersley { .. } => {

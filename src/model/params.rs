@@ -276,8 +276,8 @@ pub enum InitialCondition {
 impl From<InitialSpec> for InitialCondition {
     fn from(i: InitialSpec) -> Self {
         match i {
-            InitialSpec::Rest => InitialCondition::Rest,
-            InitialSpec::Exact => InitialCondition::Exact,
+            InitialSpec::Rest {} => InitialCondition::Rest,
+            InitialSpec::Exact {} => InitialCondition::Exact,
         }
     }
 }

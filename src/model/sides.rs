@@ -58,7 +58,7 @@ pub(super) fn resolve_side(grid: &Grid, side: Side, spec: &SideSpec) -> (SideBc,
 
     let mut sbc = SideBc::uniform(FaceBc::Velocity, faces);
     match spec {
-        SideSpec::Periodic => sbc = SideBc::uniform(FaceBc::Periodic, faces),
+        SideSpec::Periodic {} => sbc = SideBc::uniform(FaceBc::Periodic, faces),
         SideSpec::Wall { velocity } => {
             add(Condition::Wall(*velocity), None, lo, hi, 0..faces, &mut sbc)
         }
@@ -83,7 +83,7 @@ pub(super) fn resolve_side(grid: &Grid, side: Side, spec: &SideSpec) -> (SideBc,
             }
         }
     }
-    if !matches!(spec, SideSpec::Periodic) {
+    if !matches!(spec, SideSpec::Periodic {}) {
         set_tangential_speeds(&mut sbc, &face_speed);
     }
     (sbc, effects)

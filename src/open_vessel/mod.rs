@@ -44,7 +44,7 @@ impl OpenVessel {
         fluid: &FluidSpec,
         n_free: usize,
         pressure: Option<Waveform>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, crate::boundary::ParameterError> {
         let faces = &boundary.faces;
         let (along0, h_in, _) = faces::side_axis(g, faces.inlet_side);
         let inlet = InletFaces::averaged(

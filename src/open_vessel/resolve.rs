@@ -90,7 +90,7 @@ fn check_x_sides(scene: &Scene, faces: &OpenFaces) -> Result<(), (String, String
         }
         let b = &scene.boundary;
         for (name, spec) in [("west", &b.west), ("east", &b.east)] {
-            if matches!(spec, SideSpec::Periodic) {
+            if matches!(spec, SideSpec::Periodic {}) {
                 return Err((
                     format!("boundary.{name}"),
                     format!(

@@ -58,7 +58,7 @@ impl PeriodicBox {
                     };
                     (DesiredVelocity::Womersley(w), DesiredVelocity::Womersley(w))
                 }
-                DesiredSpec::Waveform => {
+                DesiredSpec::Waveform {} => {
                     let inlet = inlet.clone().unwrap_or_else(zero_waveform);
                     // Start Ω_dw at the flow Ω_up carries, so the first step sees no jump.
                     let dw0 = inlet.value(0.0) * r.up.half_width / r.dw.half_width;

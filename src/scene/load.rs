@@ -25,6 +25,9 @@ pub struct LoadedScene {
     pub origin: String,
     /// The file text as read (before overrides).
     pub text: String,
+    /// The `--set` overrides as given, so a problem the assembled model finds later is located
+    /// like a validation problem ([`locate_key`]).
+    pub overrides: Vec<String>,
 }
 
 /// Reads, overrides, deserialises and validates a scene file.
@@ -121,9 +124,11 @@ fn parse(
     overrides::apply(&mut root, &overrides, &source.overrides)?;
 
     let entries = document::entries(&root);
-    let de = toml::de::Deserializer::from(Spanned::new(root_span.clone(), root));
+    let root = Spanned::new(root_span, root);
+    // A copy the error's translation can deserialise parts of again (a few kilobytes).
+    let de = toml::de::Deserializer::from(root.clone());
     let mut scene = Scene::deserialize(de).map_err(|e| {
-        let d = translate(&e, &source, &entries, &root_span);
+        let d = translate(&e, &source, &entries, &root);
         SceneError::single(mention_overrides(d, &source))
     })?;
     if resolve_paths {
@@ -150,6 +155,7 @@ fn parse(
         name,
         origin: origin.to_string(),
         text: text.to_string(),
+        overrides: overrides.iter().map(|o| o.text.clone()).collect(),
     })
 }
 

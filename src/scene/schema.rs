@@ -195,14 +195,21 @@ pub struct BodyForceSpec {
 }
 
 /// The initial velocity.
-#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InitialSpec {
     /// Fluid at rest.
-    #[default]
-    Rest,
+    /// (An empty struct variant, not a unit one: serde lets an internally tagged unit variant
+    /// take any other key silently; an empty struct variant refuses them.)
+    Rest {},
     /// The exact solution named in `[exact]` at t = 0.
-    Exact,
+    Exact {},
+}
+
+impl Default for InitialSpec {
+    fn default() -> Self {
+        InitialSpec::Rest {}
+    }
 }
 
 /// Exact solutions used by verification scenes.

@@ -8,8 +8,13 @@
 
 use std::ops::Range;
 
-use super::document::{Entry, KeyPath, Scalar, Source};
+use serde::Deserialize;
+use toml::de::{DeTable, DeValue};
+use toml::Spanned;
+
+use super::document::{Entry, KeyPath, Scalar, Seg, Source};
 use crate::error::Diagnostic;
+use crate::scene::SegmentSpec;
 
 /// Where a serde error points: its span, and the scene entries that span can mean.
 struct ErrorSite<'a> {
@@ -74,15 +79,20 @@ impl<'a> ErrorSite<'a> {
     }
 }
 
-/// Turns a toml/serde deserialisation error into a located message in our words.
+/// Turns a toml/serde deserialisation error into a located message in our words. `root` is
+/// the document the error came from, for [`segment_error`].
 pub(super) fn translate(
     err: &toml::de::Error,
     source: &Source,
     entries: &[Entry],
-    root_span: &Range<usize>,
+    root: &Spanned<DeTable<'_>>,
 ) -> Diagnostic {
+    let root_span = root.span();
+    let site = ErrorSite::new(err, source, entries, &root_span);
+    if let Some(inner) = site.value_entry.and_then(|side| segment_error(side, root)) {
+        return translate(&inner, source, entries, root);
+    }
     let msg = err.message().trim();
-    let site = ErrorSite::new(err, source, entries, root_span);
     if let Some(rest) = msg
         .strip_prefix("unknown field ")
         .or_else(|| msg.strip_prefix("unexpected keys in table: "))
@@ -110,6 +120,49 @@ pub(super) fn translate(
         return d;
     }
     other_error(&site, msg)
+}
+
+/// A side is an internally tagged enum, so serde buffers it whole and an error anywhere in its
+/// segments points at the side, where the key it means is a guess among equal values (a
+/// segment's `kind = "segmented"` read as the side's own `kind`; a missing `velocity` put in
+/// `[boundary.south]`). Each segment of `side` is therefore deserialised again on its own,
+/// with its spans, and the first one that fails gives the error: `None` when `side` is not a
+/// segmented side or its segments are sound (the error is then in the side's own keys).
+fn segment_error(side: &Entry, root: &Spanned<DeTable<'_>>) -> Option<toml::de::Error> {
+    let is_side = side.is_table
+        && matches!(side.path.0.as_slice(), [Seg::Key(b), Seg::Key(_)] if b == "boundary");
+    if !is_side {
+        return None;
+    }
+    let segments = value_at(
+        root.get_ref(),
+        &side.path.child(Seg::Key("segments".into())),
+    )?;
+    let DeValue::Array(segments) = segments.get_ref() else {
+        return None;
+    };
+    segments.iter().find_map(|segment| {
+        let DeValue::Table(t) = segment.get_ref() else {
+            return None;
+        };
+        let de = toml::de::Deserializer::from(Spanned::new(segment.span(), t.clone()));
+        SegmentSpec::deserialize(de).err()
+    })
+}
+
+/// The value at `path` in the document.
+fn value_at<'a, 'i>(table: &'a DeTable<'i>, path: &KeyPath) -> Option<&'a Spanned<DeValue<'i>>> {
+    let (first, rest) = path.0.split_first()?;
+    let Seg::Key(k) = first else { return None };
+    let mut value = table.get(k.as_str())?;
+    for seg in rest {
+        value = match (value.get_ref(), seg) {
+            (DeValue::Table(t), Seg::Key(k)) => t.get(k.as_str())?,
+            (DeValue::Array(a), Seg::Index(i)) => a.get(*i)?,
+            _ => return None,
+        };
+    }
+    Some(value)
 }
 
 /// `unknown field` / `unexpected keys`: the key and the table it is not allowed in.

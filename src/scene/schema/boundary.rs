@@ -18,12 +18,13 @@ pub struct BoundarySpec {
 }
 
 /// One side: a single condition, or a list of segments.
-#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SideSpec {
     /// Glued to the opposite side (both must be periodic).
-    #[default]
-    Periodic,
+    /// (An empty struct variant, not a unit one: serde lets an internally tagged unit variant
+    /// take any other key silently; an empty struct variant refuses them.)
+    Periodic {},
     /// No-slip wall; `velocity` moves it tangentially (cm/s, along +x or +y).
     Wall {
         #[serde(default)]
@@ -35,6 +36,12 @@ pub enum SideSpec {
     Outlet(OutletSpec),
     /// The side split into segments `[from, to]` (cm along the side); uncovered faces are walls.
     Segmented { segments: Vec<SegmentSpec> },
+}
+
+impl Default for SideSpec {
+    fn default() -> Self {
+        SideSpec::Periodic {}
+    }
 }
 
 /// A segment of a side: `{ from = -0.9, to = 0.9, condition = { kind = "inlet", velocity = 50 } }`.

@@ -254,12 +254,13 @@ impl Default for DrivingSpec {
     }
 }
 
-#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum DesiredVelocity {
     /// Ω_up follows the inlet waveform with a parabolic profile; Ω_dw follows the feedback.
-    #[default]
-    Waveform,
+    /// (An empty struct variant, not a unit one: serde lets an internally tagged unit variant
+    /// take any other key silently; an empty struct variant refuses them.)
+    Waveform {},
     /// Both regions follow the exact 2D Womersley solution (the paper's second validation).
     Womersley {
         /// Driving amplitude A of the equivalent pressure gradient (dyn/cm³).
@@ -267,6 +268,12 @@ pub enum DesiredVelocity {
         #[serde(default = "one")]
         frequency: f64,
     },
+}
+
+impl Default for DesiredVelocity {
+    fn default() -> Self {
+        DesiredVelocity::Waveform {}
+    }
 }
 
 /// `[feedback]`: Q_dw = Q_up − β(p̃(t) − (p_in − p_ex)) (Eq. 18).

@@ -39,8 +39,8 @@ pub(super) fn boundary(scene: &Scene, p: &mut Problems) {
     for (a, b_) in [(0, 1), (2, 3)] {
         let (na, sa) = sides[a];
         let (nb, sb) = sides[b_];
-        let pa = matches!(sa, SideSpec::Periodic);
-        let pb = matches!(sb, SideSpec::Periodic);
+        let pa = matches!(sa, SideSpec::Periodic {});
+        let pb = matches!(sb, SideSpec::Periodic {});
         if pa != pb {
             let (bad, other) = if pa { (na, nb) } else { (nb, na) };
             p.push(
@@ -54,7 +54,7 @@ pub(super) fn boundary(scene: &Scene, p: &mut Problems) {
     for (name, side) in sides {
         let base = format!("boundary.{name}");
         match side {
-            SideSpec::Periodic => {}
+            SideSpec::Periodic {} => {}
             SideSpec::Wall { velocity } => {
                 p.finite(&format!("{base}.velocity"), *velocity, "in cm/s")
             }
@@ -213,5 +213,5 @@ fn net_inflow(scene: &Scene, p: &mut Problems) {
 pub(super) fn fully_periodic(b: &BoundarySpec) -> bool {
     [&b.west, &b.east, &b.south, &b.north]
         .iter()
-        .all(|s| matches!(s, SideSpec::Periodic))
+        .all(|s| matches!(s, SideSpec::Periodic {}))
 }

@@ -144,7 +144,7 @@ fn vessel(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
         centerline(scene, v, p);
     }
     let open = v.layout == crate::vessel::VesselLayout::Open;
-    if !open && !matches!(scene.boundary.south, SideSpec::Periodic) {
+    if !open && !matches!(scene.boundary.south, SideSpec::Periodic {}) {
         p.push("boundary.south", "the vessel's walls close through the periodic boundary in y: boundary.south and boundary.north must be periodic");
     }
 }

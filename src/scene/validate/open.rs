@@ -66,7 +66,7 @@ fn box_sections_in_open_layout(scene: &Scene, p: &mut Problems) {
         ("north", &scene.boundary.north),
         ("south", &scene.boundary.south),
     ] {
-        if !matches!(side, SideSpec::Periodic) {
+        if !matches!(side, SideSpec::Periodic {}) {
             p.push(
                 format!("boundary.{name}"),
                 format!("boundary.{name} is set by the open vessel from [inlet], [[outlets]] and [exterior]: leave it out"),

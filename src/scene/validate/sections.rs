@@ -189,7 +189,7 @@ pub fn t_end(t: &TimeSpec) -> Option<f64> {
 pub(super) fn exact(scene: &Scene, p: &mut Problems) {
     match &scene.exact {
         None => {
-            if scene.initial == InitialSpec::Exact {
+            if matches!(scene.initial, InitialSpec::Exact {}) {
                 p.push(
                     "initial.kind",
                     "initial.kind = \"exact\" needs an [exact] table naming the solution",
