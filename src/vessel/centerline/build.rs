@@ -156,6 +156,8 @@ pub fn build_walls(
     let spline = CenterlineSpline::new(&points, &radius);
     let mut warnings = centerline.warnings.clone();
     let (ratio, at, min_radius) = checks::curvature(&spline, &centerline.lines, source)?;
+    let lines = &centerline.lines;
+    checks::radius_between_samples(&spline, &radius, lines, (o.h, source), &mut warnings)?;
     checks::resolution(min_radius, o.h, source, &mut warnings)?;
     // Crossings of the file's own span first: a vessel that comes back onto itself is named
     // as such, before its ends are judged.

@@ -67,6 +67,64 @@ pub(super) fn curvature(
     Ok((ratio, at, min_r))
 }
 
+/// How far the splined radius may leave the range of the two samples it runs between before
+/// a warning, relative to the nearer end of that range: a cubic through a radius step rings
+/// (0.5 → 1.5 cm over 1 cm spacing dips to a 0.39 cm neck), and 5 % is beyond any smooth
+/// profile's interpolation error at the spacings files use.
+const RADIUS_OVERSHOOT: f64 = 0.05;
+/// The narrowest radius the grid can hold, in cells: the 4-point kernels' reach.
+const MIN_RADIUS_CELLS: f64 = 2.0;
+
+/// The splined radius against the file's radii: where it leaves the range of the two samples
+/// of an interval by more than [`RADIUS_OVERSHOOT`], a warning naming the interval's line and
+/// the extreme; where that detour dips under the kernel's reach (2h), an error (the neck is
+/// the spline's, not the file's).
+pub(super) fn radius_between_samples(
+    spline: &CenterlineSpline,
+    radius: &[f64],
+    lines: &[usize],
+    (h, source): (f64, &str),
+    warnings: &mut Vec<String>,
+) -> Result<(), VesselError> {
+    for i in 0..spline.t.len() - 1 {
+        let (a, b) = (spline.t[i], spline.t[i + 1]);
+        let (lo, hi) = (radius[i].min(radius[i + 1]), radius[i].max(radius[i + 1]));
+        let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..=SCAN {
+            let r = spline.at(a + (b - a) * k as f64 / SCAN as f64).r;
+            (min, max) = (min.min(r), max.max(r));
+        }
+        let between = format!(
+            "between points {i} and {} (radii {:.4} and {:.4} cm)",
+            i + 1,
+            radius[i],
+            radius[i + 1]
+        );
+        let under = min < lo * (1.0 - RADIUS_OVERSHOOT);
+        if under && min < MIN_RADIUS_CELLS * h {
+            return Err(err(
+                source,
+                lines[i + 1],
+                Some("radius"),
+                format!("the splined radius dips to {min:.4} cm {between}, under the kernel's reach {MIN_RADIUS_CELLS}h = {:.4} cm: the cubic spline rings at a radius step; add points across the step or smooth the radius", MIN_RADIUS_CELLS * h),
+            ));
+        }
+        let (extreme, what) = if under {
+            (min, "dips")
+        } else if max > hi * (1.0 + RADIUS_OVERSHOOT) {
+            (max, "swells")
+        } else {
+            continue;
+        };
+        warnings.push(format!(
+            "{source}:{}: the splined radius {what} to {extreme:.4} cm {between}, outside their range by more than {} %: the cubic spline rings at a radius step; add points across the step or smooth the radius",
+            lines[i + 1],
+            RADIUS_OVERSHOOT * 100.0
+        ));
+    }
+    Ok(())
+}
+
 /// The grid must resolve the lumen: r < 2h is an error, r < 4h a warning.
 pub(super) fn resolution(
     min_r: f64,
@@ -75,7 +133,7 @@ pub(super) fn resolution(
     warnings: &mut Vec<String>,
 ) -> Result<(), VesselError> {
     let cells = min_r / h;
-    if cells < 2.0 {
+    if cells < MIN_RADIUS_CELLS {
         return Err(err(
             source,
             0,
