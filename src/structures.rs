@@ -44,6 +44,7 @@ pub fn build(scene: &Scene, grid: &Grid) -> Result<Structures, (String, String)>
                 preloaded_wall_in_domain(&curve, &wall, grid)?;
                 curves.push(curve);
             }
+            preloaded_walls_apart(&curves[curves.len() - 2..], &wall)?;
             Some(v)
         }
         None => None,
@@ -315,6 +316,34 @@ fn preloaded_wall_in_domain(
             ),
         )),
     }
+}
+
+/// An inward preload (p₀ < 0) must leave a lumen: −600 mmHg on c_s = 7×10⁵ moves each wall
+/// 1.1 cm in, past the 0.78 cm radius, and the crossed walls stopped the run at step 4 as a
+/// "penalty stretch". An outward one cannot bring the walls together.
+fn preloaded_walls_apart(walls: &[Curve], wall: &WallSpec) -> Result<(), (String, String)> {
+    if wall.initial_pressure >= 0.0 {
+        return Ok(());
+    }
+    let Some((a, b, p)) = crate::vessel::geometry::first_crossing([&walls[0].x, &walls[1].x])
+    else {
+        return Ok(());
+    };
+    let what = if a == b {
+        format!("the {} wall would cross itself", walls[a].name)
+    } else {
+        "the left and right walls would cross".to_string()
+    };
+    Err((
+        "wall.initial_pressure".to_string(),
+        format!(
+            "{} mmHg moves the walls inward by up to {:.4} cm (p₀/c_s): {what} near ({:.4}, {:.4}) cm, closing the lumen: raise wall.initial_pressure towards 0 or raise wall.stiffness",
+            crate::units::compact(wall.initial_pressure),
+            crate::units::mmhg_to_dyn(-wall.initial_pressure) / wall.stiffness,
+            p[0],
+            p[1],
+        ),
+    ))
 }
 
 /// The centerline vessel's preload: each arterial point moves by p₀/c_s along its wall's

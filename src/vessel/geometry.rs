@@ -114,6 +114,43 @@ pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
+fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// Whether the closed segments pq and rs share a point.
+fn segments_meet(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
+    let boxes = p[0].min(q[0]) <= r[0].max(s[0])
+        && r[0].min(s[0]) <= p[0].max(q[0])
+        && p[1].min(q[1]) <= r[1].max(s[1])
+        && r[1].min(s[1]) <= p[1].max(q[1]);
+    if !boxes {
+        return false;
+    }
+    let (d1, d2) = (orient(p, q, r), orient(p, q, s));
+    let (d3, d4) = (orient(r, s, p), orient(r, s, q));
+    d1 * d2 <= 0.0 && d3 * d4 <= 0.0
+}
+
+/// The first place two polylines cross each other or themselves (every pair of non-adjacent
+/// segments): `(a, b, point)` with a, b the indices of the polylines (equal for one crossing
+/// itself) and the start of the first polyline's segment there.
+pub(crate) fn first_crossing(walls: [&[[f64; 2]]; 2]) -> Option<(usize, usize, [f64; 2])> {
+    for (a, pa) in walls.iter().enumerate() {
+        for (b, pb) in walls.iter().enumerate().skip(a) {
+            for i in 0..pa.len().saturating_sub(1) {
+                let start = if a == b { i + 2 } else { 0 };
+                for j in start..pb.len().saturating_sub(1) {
+                    if segments_meet(pa[i], pa[i + 1], pb[j], pb[j + 1]) {
+                        return Some((a, b, pa[i]));
+                    }
+                }
+            }
+        }
+    }
+    None
+}
+
 /// Both reference walls of the vessel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VesselWalls {

@@ -4,7 +4,7 @@
 use super::build_io::{BuildOptions, DomainSide, EndPlacement};
 use super::err;
 use super::spline::CenterlineSpline;
-use crate::vessel::geometry::{dist, WallCurve};
+use crate::vessel::geometry::{dist, first_crossing, WallCurve};
 use crate::vessel::VesselError;
 
 /// Samples per spline interval for the curvature scan.
@@ -182,53 +182,25 @@ pub(super) fn ends_line_up(
     Ok(o.domain[1][1] - o.domain[1][0])
 }
 
-fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-}
-
-/// Whether the closed segments pq and rs share a point.
-fn segments_meet(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> bool {
-    let boxes = p[0].min(q[0]) <= r[0].max(s[0])
-        && r[0].min(s[0]) <= p[0].max(q[0])
-        && p[1].min(q[1]) <= r[1].max(s[1])
-        && r[1].min(s[1]) <= p[1].max(q[1]);
-    if !boxes {
-        return false;
-    }
-    let (d1, d2) = (orient(p, q, r), orient(p, q, s));
-    let (d3, d4) = (orient(r, s, p), orient(r, s, q));
-    d1 * d2 <= 0.0 && d3 * d4 <= 0.0
-}
-
 /// Walls that cross each other or themselves anywhere (every pair of non-adjacent segments).
 pub(super) fn crossings(walls: [&WallCurve; 2], source: &str) -> Result<(), VesselError> {
-    for (a, wa) in walls.iter().enumerate() {
-        for (b, wb) in walls.iter().enumerate().skip(a) {
-            let (pa, pb) = (&wa.points, &wb.points);
-            for i in 0..pa.len().saturating_sub(1) {
-                let start = if a == b { i + 2 } else { 0 };
-                for j in start..pb.len().saturating_sub(1) {
-                    if segments_meet(pa[i], pa[i + 1], pb[j], pb[j + 1]) {
-                        let what = if a == b {
-                            format!("the {} wall crosses itself", wa.name)
-                        } else {
-                            "the left and right walls cross".to_string()
-                        };
-                        return Err(err(
-                            source,
-                            0,
-                            None,
-                            format!(
-                                "{what} near ({:.4}, {:.4}) cm: the vessel comes back onto itself; reduce the radius or separate the bends",
-                                pa[i][0], pa[i][1]
-                            ),
-                        ));
-                    }
-                }
-            }
-        }
-    }
-    Ok(())
+    let Some((a, b, p)) = first_crossing([&walls[0].points, &walls[1].points]) else {
+        return Ok(());
+    };
+    let what = if a == b {
+        format!("the {} wall crosses itself", walls[a].name)
+    } else {
+        "the left and right walls cross".to_string()
+    };
+    Err(err(
+        source,
+        0,
+        None,
+        format!(
+            "{what} near ({:.4}, {:.4}) cm: the vessel comes back onto itself; reduce the radius or separate the bends",
+            p[0], p[1]
+        ),
+    ))
 }
 
 /// Walls within the kernel's reach of a side away from the ends are an error. Returns the
