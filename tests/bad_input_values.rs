@@ -139,7 +139,8 @@ fn iteration_counts_have_upper_bounds() {
     refused(
         open,
         &[base[0], base[1], "inlet.harmonics=10000000"],
-        open,
+        // Found by the model, located like any other key: at the --set that gave it.
+        "--set inlet.harmonics=10000000",
         "inlet.harmonics = 10000000: more than the 100 harmonics the 200 samples of cases/data/aorta_velocity.csv resolve",
     );
     accepted(open, &[base[0], base[1], "inlet.harmonics=100"]);
@@ -181,7 +182,7 @@ fn nan_and_out_of_range_values_are_refused() {
     refused(
         normal,
         &["regions.probe_ex_x=[1.0,nan]"],
-        normal,
+        "--set regions.probe_ex_x=[1.0,nan]",
         "regions.probe_ex_x = NaN: must be finite",
     );
     let driven = "cases/womersley_driven.toml";
@@ -316,14 +317,15 @@ fn waveform_units_are_converted_or_refused() {
     ] {
         let f = csv(name, &format!("t_s,{header}\n0,1\n0.25,1\n0.5,2\n0.75,1\n"));
         let set = format!("driving.inlet_waveform={f}");
-        refused(normal, &[&set], normal, &format!("{f}:1: {problem}"));
+        let names = format!("--set {set}");
+        refused(normal, &[&set], &names, &format!("{f}:1: {problem}"));
     }
     let v = csv("v.csv", "t_s,velocity_mm_s\n0,1\n0.25,1\n0.5,2\n0.75,1\n");
     let set = format!("feedback.pressure_waveform={v}");
     refused(
         normal,
         &[&set],
-        normal,
+        &format!("--set {set}"),
         "a velocity unit (mm_s) where a pressure waveform is expected",
     );
     let min = csv(
@@ -334,7 +336,7 @@ fn waveform_units_are_converted_or_refused() {
     refused(
         normal,
         &[&set],
-        normal,
+        &format!("--set {set}"),
         "column 1 (`t_min`): unknown time unit",
     );
     // A 2 s waveform beside time.period = 1 s: run, with a warning.
@@ -494,7 +496,12 @@ fn absurd_pressures_time_constants_and_gaps_are_refused() {
     );
     let sets = with(&["exterior.gap_cells=1e300"]);
     let scene = "cases/open_windkessel.toml";
-    refused(scene, &sets, scene, "leaves no open exterior face");
+    refused(
+        scene,
+        &sets,
+        "--set exterior.gap_cells=1e300",
+        "leaves no open exterior face",
+    );
     // Ordinary values of the same keys still pass.
     accepted(channel, &["boundary.south.pressure=1333"]);
 }

@@ -310,8 +310,9 @@ fn an_open_vessel_with_both_ends_on_one_side_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let csv = u_shape_csv(dir.path());
     let e = coarse_open_model(S_BEND, &l_shape_sets(&csv)).unwrap_err();
+    // The file came from --set, so the error names that --set (as validation errors do).
     assert!(
-        e.contains("centerline_s_bend.toml")
+        e.contains("--set vessel.centerline=")
             && e.contains("vessel.centerline")
             && e.contains("u.csv")
             && e.contains("both ends meet the north side"),
