@@ -111,11 +111,12 @@ fn resolve_error(loaded: &LoadedScene, key: &str, message: impl std::fmt::Displa
 
 /// A validation problem found again here (a hand-built [`LoadedScene`]), located as the
 /// loader locates it.
-fn located_problem(loaded: &LoadedScene, p: crate::scene::validate::Problem) -> Diagnostic {
-    let e = crate::scene::locate_key(loaded, &loaded.overrides, &p.path, p.message);
-    let mut d = e.diagnostics.into_iter().next().expect("one diagnostic");
-    d.hint = p.hint;
-    d
+fn located_problem(loaded: &LoadedScene, p: crate::scene::validate::Problem) -> Vec<Diagnostic> {
+    let mut e = crate::scene::locate_key(loaded, &loaded.overrides, &p.path, p.message);
+    for d in &mut e.diagnostics {
+        d.hint = p.hint.clone();
+    }
+    e.diagnostics
 }
 
 impl Model {
@@ -128,7 +129,7 @@ impl Model {
             return Err(SceneError {
                 diagnostics: problems
                     .into_iter()
-                    .map(|p| located_problem(loaded, p))
+                    .flat_map(|p| located_problem(loaded, p))
                     .collect(),
             });
         }

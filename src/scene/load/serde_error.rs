@@ -89,7 +89,9 @@ pub(super) fn translate(
 ) -> Diagnostic {
     let root_span = root.span();
     let site = ErrorSite::new(err, source, entries, &root_span);
-    if let Some(inner) = site.value_entry.and_then(|side| segment_error(side, root)) {
+    // The inner error points inside a segment; the span check only guards the recursion.
+    let inner = site.value_entry.and_then(|side| segment_error(side, root));
+    if let Some(inner) = inner.filter(|inner| inner.span() != err.span()) {
         return translate(&inner, source, entries, root);
     }
     let msg = err.message().trim();

@@ -77,8 +77,8 @@ const MIN_RADIUS_CELLS: f64 = 2.0;
 
 /// The splined radius against the file's radii: where it leaves the range of the two samples
 /// of an interval by more than [`RADIUS_OVERSHOOT`], a warning naming the interval's line and
-/// the extreme; where that detour dips under the kernel's reach (2h), an error (the neck is
-/// the spline's, not the file's).
+/// the extreme; where the spline dips under the kernel's reach (2h) between samples that are
+/// not, an error (the neck is the spline's, not the file's).
 pub(super) fn radius_between_samples(
     spline: &CenterlineSpline,
     radius: &[f64],
@@ -101,12 +101,14 @@ pub(super) fn radius_between_samples(
             radius[i + 1]
         );
         let under = min < lo * (1.0 - RADIUS_OVERSHOOT);
-        if under && min < MIN_RADIUS_CELLS * h {
+        // Samples under 2h themselves are `resolution`'s to refuse; here the spline's own dip.
+        let reach = MIN_RADIUS_CELLS * h;
+        if min < reach && lo >= reach {
             return Err(err(
                 source,
                 lines[i + 1],
                 Some("radius"),
-                format!("the splined radius dips to {min:.4} cm {between}, under the kernel's reach {MIN_RADIUS_CELLS}h = {:.4} cm: the cubic spline rings at a radius step; add points across the step or smooth the radius", MIN_RADIUS_CELLS * h),
+                format!("the splined radius dips to {min:.4} cm {between}, under the kernel's reach {MIN_RADIUS_CELLS}h = {reach:.4} cm: the cubic spline rings at a radius step; add points across the step or smooth the radius"),
             ));
         }
         let (extreme, what) = if under {
