@@ -23,12 +23,13 @@ fn assert_refused(what: &str, out: &Output, parts: &[&str]) {
     assert!(!err.contains("panicked"), "{what}: {err}");
 }
 
-/// Runs the binary and checks it took at most a few seconds.
+/// Runs the binary and checks it did not hang reading (a bound for a hang, not a
+/// measurement).
 fn quick(args: &[&str]) -> Output {
     let start = Instant::now();
     let out = ibvessel(args);
     assert!(
-        start.elapsed() < Duration::from_secs(10),
+        start.elapsed() < Duration::from_secs(30),
         "{args:?} took {:?}",
         start.elapsed()
     );

@@ -114,6 +114,15 @@ pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
+/// The first place two polylines cross each other or themselves (non-adjacent segments that
+/// meet, [`crate::proximity::first_meeting_segments`]): `(a, b, point)` with a, b the indices
+/// of the polylines (equal for one crossing itself) and the start of the first polyline's
+/// segment there.
+pub(crate) fn first_crossing(walls: [&[[f64; 2]]; 2]) -> Option<(usize, usize, [f64; 2])> {
+    let ((a, i), (b, _)) = crate::proximity::first_meeting_segments(&walls)?;
+    Some((a, b, walls[a][i]))
+}
+
 /// Both reference walls of the vessel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VesselWalls {

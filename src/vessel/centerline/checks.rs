@@ -4,7 +4,7 @@
 use super::build_io::{BuildOptions, DomainSide, EndPlacement};
 use super::err;
 use super::spline::CenterlineSpline;
-use crate::vessel::geometry::WallCurve;
+use crate::vessel::geometry::{first_crossing, WallCurve};
 use crate::vessel::VesselError;
 
 /// Samples per spline interval for the curvature scan.
@@ -67,6 +67,66 @@ pub(super) fn curvature(
     Ok((ratio, at, min_r))
 }
 
+/// How far the splined radius may leave the range of the two samples it runs between before
+/// a warning, relative to the nearer end of that range: a cubic through a radius step rings
+/// (0.5 → 1.5 cm over 1 cm spacing dips to a 0.39 cm neck), and 5 % is beyond any smooth
+/// profile's interpolation error at the spacings files use.
+const RADIUS_OVERSHOOT: f64 = 0.05;
+/// The narrowest radius the grid can hold, in cells: the 4-point kernels' reach.
+const MIN_RADIUS_CELLS: f64 = 2.0;
+
+/// The splined radius against the file's radii: where it leaves the range of the two samples
+/// of an interval by more than [`RADIUS_OVERSHOOT`], a warning naming the interval's line and
+/// the extreme; where the spline dips under the kernel's reach (2h) between samples that are
+/// not, an error (the neck is the spline's, not the file's).
+pub(super) fn radius_between_samples(
+    spline: &CenterlineSpline,
+    radius: &[f64],
+    lines: &[usize],
+    (h, source): (f64, &str),
+    warnings: &mut Vec<String>,
+) -> Result<(), VesselError> {
+    for i in 0..spline.t.len() - 1 {
+        let (a, b) = (spline.t[i], spline.t[i + 1]);
+        let (lo, hi) = (radius[i].min(radius[i + 1]), radius[i].max(radius[i + 1]));
+        let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..=SCAN {
+            let r = spline.at(a + (b - a) * k as f64 / SCAN as f64).r;
+            (min, max) = (min.min(r), max.max(r));
+        }
+        let between = format!(
+            "between points {i} and {} (radii {:.4} and {:.4} cm)",
+            i + 1,
+            radius[i],
+            radius[i + 1]
+        );
+        let under = min < lo * (1.0 - RADIUS_OVERSHOOT);
+        // Samples under 2h themselves are `resolution`'s to refuse; here the spline's own dip.
+        let reach = MIN_RADIUS_CELLS * h;
+        if min < reach && lo >= reach {
+            return Err(err(
+                source,
+                lines[i + 1],
+                Some("radius"),
+                format!("the splined radius dips to {min:.4} cm {between}, under the kernel's reach {MIN_RADIUS_CELLS}h = {reach:.4} cm: the cubic spline rings at a radius step; add points across the step or smooth the radius"),
+            ));
+        }
+        let (extreme, what) = if under {
+            (min, "dips")
+        } else if max > hi * (1.0 + RADIUS_OVERSHOOT) {
+            (max, "swells")
+        } else {
+            continue;
+        };
+        warnings.push(format!(
+            "{source}:{}: the splined radius {what} to {extreme:.4} cm {between}, outside their range by more than {} %: the cubic spline rings at a radius step; add points across the step or smooth the radius",
+            lines[i + 1],
+            RADIUS_OVERSHOOT * 100.0
+        ));
+    }
+    Ok(())
+}
+
 /// The grid must resolve the lumen: r < 2h is an error, r < 4h a warning.
 pub(super) fn resolution(
     min_r: f64,
@@ -75,7 +135,7 @@ pub(super) fn resolution(
     warnings: &mut Vec<String>,
 ) -> Result<(), VesselError> {
     let cells = min_r / h;
-    if cells < 2.0 {
+    if cells < MIN_RADIUS_CELLS {
         return Err(err(
             source,
             0,
@@ -126,8 +186,7 @@ pub(super) fn ends_line_up(
 
 /// Walls that cross each other or themselves anywhere (non-adjacent segments that meet).
 pub(super) fn crossings(walls: [&WallCurve; 2], source: &str) -> Result<(), VesselError> {
-    let curves = walls.map(|w| &w.points[..]);
-    let Some(((a, i), (b, _))) = crate::proximity::first_meeting_segments(&curves) else {
+    let Some((a, b, p)) = first_crossing([&walls[0].points, &walls[1].points]) else {
         return Ok(());
     };
     let what = if a == b {
@@ -135,7 +194,6 @@ pub(super) fn crossings(walls: [&WallCurve; 2], source: &str) -> Result<(), Vess
     } else {
         "the left and right walls cross".to_string()
     };
-    let p = walls[a].points[i];
     Err(err(
         source,
         0,
