@@ -38,6 +38,15 @@ pub const DIAMETER_PNG: &str = "diameter.png";
 pub const PRESSURE_PNG: &str = "pressure.png";
 pub const OUTLET_FLOW_PNG: &str = "outlet_flow.png";
 pub const MID_VELOCITY_PNG: &str = "mid_velocity.png";
+/// Every file [`build`] makes, for the checks before a comparison runs.
+pub const FILES: [&str; 6] = [
+    CSV_FILE,
+    MD_FILE,
+    DIAMETER_PNG,
+    PRESSURE_PNG,
+    OUTLET_FLOW_PNG,
+    MID_VELOCITY_PNG,
+];
 
 /// One compared run and where it came from (a sentence for the inputs list).
 pub struct Treatment {
@@ -134,30 +143,13 @@ fn overlay_plots(treatments: &[Treatment]) -> Result<Vec<(&'static str, Plot)>, 
     ])
 }
 
-/// Writes `files` into `dir` (created if needed) all or nothing: every file goes to a
-/// temporary name first, and only when all are written are they renamed into place, so a
-/// failure leaves no partial or mixed set of outputs.
+/// Writes `files` into `dir` (created if needed) all or nothing
+/// ([`crate::output::write_all_or_none`]): a failure leaves no partial or mixed set of outputs.
 pub fn write_files(dir: &Path, files: &[(&str, Vec<u8>)]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    let tmp: Vec<(PathBuf, PathBuf)> = files
+    let files: Vec<(PathBuf, &[u8])> = files
         .iter()
-        .map(|(name, _)| (dir.join(format!(".{name}.tmp")), dir.join(name)))
+        .map(|(name, bytes)| (dir.join(name), bytes.as_slice()))
         .collect();
-    let written = files.iter().zip(&tmp).try_for_each(|((_, bytes), (t, _))| {
-        use std::io::Write;
-        let mut f = std::fs::File::create(t)?;
-        f.write_all(bytes)?;
-        f.sync_data().ok();
-        Ok(())
-    });
-    if let Err(e) = written {
-        for (t, _) in &tmp {
-            let _ = std::fs::remove_file(t);
-        }
-        return Err(e);
-    }
-    for (t, path) in &tmp {
-        std::fs::rename(t, path)?;
-    }
-    Ok(())
+    crate::output::write_all_or_none(&files)
 }
