@@ -9,6 +9,7 @@ mod bench_step;
 pub mod check;
 mod compare;
 mod geometry;
+mod output_paths;
 mod progress;
 mod run;
 mod run_files;
@@ -274,21 +275,18 @@ pub enum Suite {
 /// anything runs or is written: a path that is a file, lies below one, or is read-only is bad
 /// input (exit 2), not a failure found halfway.
 pub(crate) fn output_folder(dir: &std::path::Path, flag: &str) -> Result<(), CliError> {
-    let cannot = |what: &str, e: std::io::Error| {
+    output_paths::can_make_folder(dir, flag)?;
+    if dir.is_dir() {
+        return Ok(());
+    }
+    std::fs::create_dir_all(dir).map_err(|e| {
         CliError::input(format!(
-            "{}: cannot {what} the output folder ({flag}): {e}",
+            "{}: cannot create the output folder ({flag}): {e}",
             dir.display()
         ))
-    };
-    if dir.exists() && !dir.is_dir() {
-        let e = std::io::Error::new(std::io::ErrorKind::AlreadyExists, "not a folder");
-        return Err(cannot("create", e));
-    }
-    std::fs::create_dir_all(dir).map_err(|e| cannot("create", e))?;
-    // An existing folder may still be read-only: a probe file finds out now.
-    let probe = dir.join(format!(".ibvessel-probe-{}", std::process::id()));
-    std::fs::File::create(&probe).map_err(|e| cannot("write into", e))?;
-    std::fs::remove_file(&probe).map_err(|e| cannot("write into", e))
+    })?;
+    // The new folder itself may still be unwritable (an ACL, a read-only mount below).
+    output_paths::can_make_folder(dir, flag)
 }
 
 /// An error that ends the program: printed as `error: {message}`, exit with `code`.

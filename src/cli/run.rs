@@ -36,12 +36,19 @@ pub fn run(args: &RunArgs) -> Result<u8, CliError> {
     .map_err(CliError::input)?;
     let model = Model::from_scene(&loaded).map_err(CliError::input)?;
     let out_dir = out_dir(args.out.as_deref(), &model);
+    // A folder that cannot be made (a file, a read-only parent), a folder where a file goes, or
+    // the scene file among the outputs is bad input (exit 2); asked before the disk guard,
+    // whose free space means nothing for a path that cannot be made.
+    let flag = "--out or [output].dir";
+    super::output_paths::can_make_folder(&out_dir, flag)?;
+    super::output_paths::run_folder(&out_dir, flag)?;
+    if let Some(scene) = &args.scene {
+        super::output_paths::keeps_input_file(scene, &out_dir, flag)?;
+    }
     crate::resources::guard(&model, &out_dir, args.force).map_err(CliError::input)?;
     crate::model::time_step::guard(&model, args.force)
         .map_err(|m| CliError::input(locate_key(&loaded, &overrides, "time.dt", m)))?;
-
-    // A folder that cannot be made (a file, a read-only parent) is bad input: exit 2.
-    super::output_folder(&out_dir, "--out or [output].dir")?;
+    super::output_folder(&out_dir, flag)?;
     // What the terminal shows goes to log.txt too.
     let files = RunFiles::prepare(&model, &out_dir, echo(args.quiet)).map_err(CliError::failed)?;
     execute(&model, files, args.quiet, |opts, progress| {

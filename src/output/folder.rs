@@ -132,14 +132,29 @@ const WALLS: &str = "walls";
 const PLOTS: &str = "plots";
 const CHECKPOINTS: &str = "checkpoints";
 
+/// Whether `name` is frame number `NNNNNN` with extension `ext`.
+fn is_frame(name: &str, ext: &str) -> bool {
+    name.strip_suffix(ext)
+        .is_some_and(|stem| stem.len() == 6 && stem.bytes().all(|b| b.is_ascii_digit()))
+}
+
+/// A subfolder of a run and the test of a file name in it that the run owns.
+type OwnedSubfolder = (&'static str, fn(&str) -> bool);
+
+/// The subfolders whose files a run owns, each with the test of a name it owns.
+const OWNED_SUBFOLDERS: [OwnedSubfolder; 4] = [
+    (FIELDS, |n| is_frame(n, ".vtr")),
+    (WALLS, |n| is_frame(n, ".vtp")),
+    (CHECKPOINTS, |n| {
+        n.starts_with("step_") && (n.ends_with(".ckpt") || n.ends_with(".ckpt.tmp"))
+    }),
+    (PLOTS, |n| n.ends_with(".png") || n.ends_with(".png.tmp")),
+];
+
 impl RunFolder {
-    /// Removes what an earlier run wrote into this folder, so that after a run it holds that
-    /// run's outputs only (no frames of an older, longer run beside a shorter `.pvd`). Only the
-    /// program's own names go: the files at the root listed here and their `.tmp` leftovers, numbered frames
-    /// in `fields/` and `walls/`, `step_*.ckpt` in `checkpoints/`, PNGs in `plots/`; a subfolder
-    /// left empty goes too. Anything else (a user's notes, their own subfolders) stays.
-    pub fn clear_previous(&self) -> std::io::Result<()> {
-        let root_files = [
+    /// The files a run writes at the root (and an earlier run's of which a new run removes).
+    fn root_files(&self) -> [PathBuf; 9] {
+        [
             self.scene(),
             self.series(),
             self.summary(),
@@ -149,23 +164,72 @@ impl RunFolder {
             self.velocity_profiles(),
             self.fields_pvd(),
             self.walls_pvd(),
-        ];
-        for path in root_files {
+        ]
+    }
+
+    /// Whether a run into this folder would overwrite or remove `file` (both paths given in
+    /// the same form, e.g. resolved by `crate::cli`): a root file of the run or its `.tmp`, or
+    /// a file of the run's kind in one of its subfolders.
+    pub fn owns(&self, file: &Path) -> bool {
+        let (Some(parent), Some(name)) = (file.parent(), file.file_name()) else {
+            return false;
+        };
+        if parent == self.root {
+            return self
+                .root_files()
+                .iter()
+                .any(|p| p == file || super::temporary_name(p) == file);
+        }
+        let name = name.to_str().unwrap_or("");
+        OWNED_SUBFOLDERS
+            .iter()
+            .any(|(sub, ours)| parent == self.root.join(sub) && ours(name))
+    }
+
+    /// What stands where this run would write: a folder (or a link to one) at one of its
+    /// files' names, or something other than a folder at one of its subfolders'. A run would
+    /// fail on each only when it got there, so callers refuse them before it starts.
+    pub fn obstacles(&self) -> Vec<PathBuf> {
+        let is_dir = |p: &Path| std::fs::metadata(p).is_ok_and(|m| m.is_dir());
+        let mut found: Vec<PathBuf> = self
+            .root_files()
+            .into_iter()
+            .flat_map(|p| [super::temporary_name(&p), p])
+            .filter(|p| is_dir(p))
+            .collect();
+        for (sub, ours) in OWNED_SUBFOLDERS {
+            let dir = self.root.join(sub);
+            if dir.exists() && !dir.is_dir() {
+                found.push(dir);
+                continue;
+            }
+            let Ok(entries) = std::fs::read_dir(&dir) else {
+                continue;
+            };
+            found.extend(
+                entries.flatten().map(|e| e.path()).filter(|p| {
+                    is_dir(p) && p.file_name().and_then(|n| n.to_str()).is_some_and(ours)
+                }),
+            );
+        }
+        found
+    }
+
+    /// Removes what an earlier run wrote into this folder, so that after a run it holds that
+    /// run's outputs only (no frames of an older, longer run beside a shorter `.pvd`). Only the
+    /// program's own names go: the files at the root listed here and their `.tmp` leftovers,
+    /// numbered frames in `fields/` and `walls/`, `step_*.ckpt` in `checkpoints/`, PNGs in
+    /// `plots/`; a subfolder left empty goes too. Anything else (a user's notes, their own
+    /// subfolders) stays.
+    pub fn clear_previous(&self) -> std::io::Result<()> {
+        for path in self.root_files() {
             remove_if_present(&super::temporary_name(&path))?;
             remove_if_present(&path)?;
         }
-        let frame = |ext: &'static str| {
-            move |name: &str| {
-                name.strip_suffix(ext)
-                    .is_some_and(|stem| stem.len() == 6 && stem.bytes().all(|b| b.is_ascii_digit()))
-            }
-        };
-        self.clear_subfolder(FIELDS, frame(".vtr"))?;
-        self.clear_subfolder(WALLS, frame(".vtp"))?;
-        self.clear_subfolder(CHECKPOINTS, |n| {
-            n.starts_with("step_") && (n.ends_with(".ckpt") || n.ends_with(".ckpt.tmp"))
-        })?;
-        self.clear_subfolder(PLOTS, |n| n.ends_with(".png") || n.ends_with(".png.tmp"))
+        for (sub, ours) in OWNED_SUBFOLDERS {
+            self.clear_subfolder(sub, ours)?;
+        }
+        Ok(())
     }
 
     /// Removes the files of `root/sub` whose names `ours` recognises, then the folder if empty.
@@ -215,6 +279,20 @@ mod tests {
         let f = RunFolder::create(dir.path().join("run")).unwrap();
         assert!(f.root().is_dir() && !f.fields_dir().exists());
         assert!(!RunFolder::is_finished_run(f.root()));
+    }
+
+    #[test]
+    fn a_run_owns_its_files_only_and_finds_what_is_in_their_way() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = RunFolder::new(dir.path());
+        assert!(f.owns(&f.scene()) && f.owns(&super::super::temporary_name(&f.series())));
+        assert!(f.owns(&f.root().join(RunFolder::field_frame(7))));
+        assert!(!f.owns(&f.root().join("notes.toml")));
+        assert!(!f.owns(&f.fields_dir().join("mine.toml")));
+        assert!(f.obstacles().is_empty());
+        std::fs::create_dir_all(f.summary()).unwrap();
+        std::fs::write(f.walls_dir(), "").unwrap();
+        assert_eq!(f.obstacles(), [f.summary(), f.walls_dir()]);
     }
 
     #[test]

@@ -164,6 +164,12 @@ fn run_sweep(args: &SweepArgs, plan: &Plan) -> Result<u8, CliError> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(format!("{}-sweep", base.name)));
+    let runs: Vec<(&Model, PathBuf)> = models
+        .iter()
+        .zip(variants)
+        .map(|(m, v)| (m, out.join(&v.name)))
+        .collect();
+    check_outputs(args.scene.as_deref(), &out, &runs)?;
     super::output_folder(&out, "--out")?;
     let n = variants.len();
     let jobs = job_count(args.jobs, n);
@@ -178,11 +184,6 @@ fn run_sweep(args: &SweepArgs, plan: &Plan) -> Result<u8, CliError> {
         );
     }
 
-    let runs: Vec<(&Model, PathBuf)> = models
-        .iter()
-        .zip(variants)
-        .map(|(m, v)| (m, out.join(&v.name)))
-        .collect();
     let report = |i: usize, k: usize, result: &RunResult, seconds: f64| {
         let label = variants[i].overrides.join(",");
         match result {
@@ -229,6 +230,30 @@ fn run_sweep(args: &SweepArgs, plan: &Plan) -> Result<u8, CliError> {
         }
         None => Ok(code),
     }
+}
+
+/// Every place a local sweep writes, checked before any variant runs: `sweep.csv`, each
+/// variant's folder, and neither over the scene file the sweep reads.
+fn check_outputs(
+    scene: Option<&Path>,
+    out: &Path,
+    runs: &[(&Model, PathBuf)],
+) -> Result<(), CliError> {
+    use super::output_paths as paths;
+    let flag = "--out";
+    paths::can_make_folder(out, flag)?;
+    let table = out.join("sweep.csv");
+    paths::output_file(&table, flag)?;
+    if let Some(scene) = scene {
+        paths::keeps_input_as(scene, &table, flag)?;
+    }
+    for (_, dir) in runs {
+        paths::run_folder(dir, flag)?;
+        if let Some(scene) = scene {
+            paths::keeps_input_file(scene, dir, flag)?;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
