@@ -75,7 +75,7 @@ pub(super) fn run_all(
                     let result = match &pool {
                         _ if interrupt.and_then(Interrupt::requested).is_some() => Err((
                             Status::Interrupted,
-                            "not started: the sweep was interrupted".into(),
+                            "not started: interrupted by a signal".into(),
                         )),
                         Ok(pool) => run_model(model, dir, pool, interrupt),
                         Err(e) => Err((Status::Failed, format!("cannot start a thread: {e}"))),

@@ -14,6 +14,8 @@ use crate::compare::table::FinishedRun;
 use crate::compare::{self, Treatment};
 use crate::model::Model;
 use crate::scene::load_scene;
+use crate::simulation::interrupt::{exit_status, signal_name};
+use crate::simulation::Interrupt;
 
 /// One positional argument, understood.
 enum Input {
@@ -29,7 +31,12 @@ enum Input {
 
 pub fn compare(args: &CompareArgs) -> Result<u8, CliError> {
     let inputs = classify(args)?;
+    check_outputs(args, &inputs)?;
     super::output_folder(&args.out, "--out")?;
+    // Ctrl-C or a scheduler's SIGTERM stops the scenes under way with a checkpoint, as in
+    // `sweep`; no comparison is written then.
+    let interrupt = Interrupt::on_signals()
+        .map_err(|e| CliError::failed(format!("cannot catch SIGINT/SIGTERM: {e}")))?;
     let scenes: Vec<(&Model, PathBuf)> = inputs
         .iter()
         .filter_map(|i| match i {
@@ -37,8 +44,13 @@ pub fn compare(args: &CompareArgs) -> Result<u8, CliError> {
             Input::Folder(_) => None,
         })
         .collect();
-    if !scenes.is_empty() {
-        run_scenes(args, &scenes)?;
+    let no_scenes = scenes.is_empty();
+    if !no_scenes {
+        run_scenes(args, &scenes, &interrupt)?;
+    }
+    drop(scenes);
+    if let Some(signal) = interrupt.requested() {
+        return Ok(interrupted(args, signal, no_scenes));
     }
     let mut treatments = Vec::with_capacity(inputs.len());
     for input in inputs {
@@ -69,6 +81,9 @@ pub fn compare(args: &CompareArgs) -> Result<u8, CliError> {
     }
     distinct_labels(&mut treatments);
     let files = compare::build(&treatments).map_err(CliError::input)?;
+    if let Some(signal) = interrupt.requested() {
+        return Ok(interrupted(args, signal, no_scenes));
+    }
     compare::write_files(&args.out, &files).map_err(|e| {
         CliError::failed(format!(
             "cannot write the comparison into {}: {e}",
@@ -150,8 +165,54 @@ fn classify(args: &CompareArgs) -> Result<Vec<Input>, CliError> {
     Ok(inputs)
 }
 
-/// Runs the scenes, `--jobs` at a time; any run that does not finish fails the comparison.
-fn run_scenes(args: &CompareArgs, scenes: &[(&Model, PathBuf)]) -> Result<(), CliError> {
+/// Every place the comparison writes, checked before anything runs: the comparison files,
+/// each scene's run folder, and no scene's run over an input (a scene file, a folder read).
+fn check_outputs(args: &CompareArgs, inputs: &[Input]) -> Result<(), CliError> {
+    use super::output_paths as paths;
+    let flag = "--out";
+    paths::can_make_folder(&args.out, flag)?;
+    for name in compare::FILES {
+        paths::output_file(&args.out.join(name), flag)?;
+    }
+    for input in inputs {
+        let Input::Scene { dir, .. } = input else {
+            continue;
+        };
+        paths::run_folder(dir, flag)?;
+        for other in inputs {
+            match other {
+                Input::Scene { path, .. } => paths::keeps_input_file(path, dir, flag)?,
+                Input::Folder(f) => paths::keeps_input_folder(&f.dir, dir, flag)?,
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The exit status of a comparison a signal stopped, after saying how to go on.
+fn interrupted(args: &CompareArgs, signal: i32, no_scenes: bool) -> u8 {
+    let resume = if no_scenes {
+        String::new()
+    } else {
+        format!(
+            "; each interrupted scene continues with `ibvessel run --resume {}/<scene name>`, then compare its folder",
+            args.out.display()
+        )
+    };
+    crate::say_stderr!(
+        "ibvessel compare: interrupted by {}: no comparison written{resume}",
+        signal_name(signal)
+    );
+    exit_status(signal)
+}
+
+/// Runs the scenes, `--jobs` at a time; any run that does not finish fails the comparison,
+/// except for a signal: then the caller reports the interruption.
+fn run_scenes(
+    args: &CompareArgs,
+    scenes: &[(&Model, PathBuf)],
+    interrupt: &Interrupt,
+) -> Result<(), CliError> {
     let n = scenes.len();
     let jobs = job_count(args.jobs, n);
     for (m, _) in scenes {
@@ -187,7 +248,11 @@ fn run_scenes(args: &CompareArgs, scenes: &[(&Model, PathBuf)]) -> Result<(), Cl
             ),
         }
     };
-    let failed: Vec<String> = run_all(scenes, jobs, None, &report)
+    let results = run_all(scenes, jobs, Some(interrupt), &report);
+    if interrupt.requested().is_some() {
+        return Ok(());
+    }
+    let failed: Vec<String> = results
         .into_iter()
         .zip(scenes)
         .filter_map(|(r, (m, dir))| {

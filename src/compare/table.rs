@@ -37,7 +37,7 @@ impl FinishedRun {
         for p in [&series_path, &summary_path] {
             if !p.is_file() {
                 return Err(CompareError::new(format!(
-                    "{}: missing (a finished run folder holds series.csv and summary.json; a run that was interrupted has no summary.json)",
+                    "{}: missing (a finished run folder holds series.csv and summary.json; a run killed before its end has none)",
                     p.display()
                 )));
             }
@@ -63,6 +63,13 @@ impl FinishedRun {
             return Err(CompareError::new(format!(
                 "{}: the run stopped unstable ({why}): it has no figures to compare",
                 summary_path.display()
+            )));
+        }
+        if let Some(why) = interrupted(&summary) {
+            return Err(CompareError::new(format!(
+                "{}: the run was interrupted ({why}): its figures cover only the steps done; finish it with `ibvessel run --resume {}` first",
+                summary_path.display(),
+                dir.display()
             )));
         }
         let series = Series::read(&series_path)?;
@@ -129,6 +136,22 @@ fn stopped_unstable(summary: &Value) -> Option<String> {
     Some(format!(
         "guard {} at step {} (t = {} s)",
         field("guard"),
+        field("step"),
+        field("t")
+    ))
+}
+
+/// Where an interrupted run stopped (`status: "interrupted"`), else `None`.
+fn interrupted(summary: &Value) -> Option<String> {
+    if summary.get("status").and_then(Value::as_str) != Some("interrupted") {
+        return None;
+    }
+    let stop = summary.get("interrupted");
+    let field = |k: &str| stop.and_then(|f| f.get(k)).cloned().unwrap_or(Value::Null);
+    let signal = field("signal");
+    Some(format!(
+        "{} at step {} (t = {} s)",
+        signal.as_str().unwrap_or("a signal"),
         field("step"),
         field("t")
     ))
