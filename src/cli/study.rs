@@ -1,7 +1,7 @@
 //! `ibvessel study accuracy`: the hook into [`crate::study`].
 
 use super::{CliError, StudyCommand};
-use crate::study::{accuracy, AccuracyOptions};
+use crate::study::{accuracy, run_dirs, AccuracyOptions, OUTPUT_FILES};
 
 pub fn study(cmd: &StudyCommand) -> Result<u8, CliError> {
     let StudyCommand::Accuracy(args) = cmd;
@@ -20,10 +20,31 @@ pub fn study(cmd: &StudyCommand) -> Result<u8, CliError> {
         verbose: !args.quiet,
         command,
     };
+    check_outputs(&opts)?;
     super::output_folder(&opts.out, "--out")?;
     let report = accuracy(&opts).map_err(CliError::failed)?;
     for f in &report.files {
         println!("wrote {}", f.display());
     }
     Ok(0)
+}
+
+/// Every place the study writes, checked before the first of its runs: its three files and the
+/// scene runs' folders under `runs/`.
+fn check_outputs(opts: &AccuracyOptions) -> Result<(), CliError> {
+    use super::output_paths as paths;
+    paths::can_make_folder(&opts.out, "--out")?;
+    for name in OUTPUT_FILES {
+        paths::output_file(&opts.out.join(name), "--out")?;
+    }
+    let runs = opts.out.join("runs");
+    if runs.exists() && !runs.is_dir() {
+        return Err(CliError::input(format!(
+            "{}: a file where the study's runs go (--out); move it away or choose another folder",
+            runs.display()
+        )));
+    }
+    run_dirs(opts)
+        .iter()
+        .try_for_each(|dir| paths::run_folder(dir, "--out"))
 }

@@ -62,16 +62,30 @@ fn cost(v: &Variant) -> f64 {
     cells * solves * v.horizon * n.sqrt() / v.knobs.dt_factor
 }
 
+/// The files the study writes into its output folder: the table, the plot, the report.
+pub const OUTPUT_FILES: [&str; 3] = ["accuracy.csv", "pareto.png", "accuracy.md"];
+
+/// The folder of scene run `i` under `out`.
+fn run_dir(out: &Path, i: usize) -> PathBuf {
+    out.join("runs").join(format!("{i:03}"))
+}
+
+/// The folders the scene runs of the design write into (for the checks before it runs).
+pub fn run_dirs(opts: &AccuracyOptions) -> Vec<PathBuf> {
+    let plan = design::design(opts.quick);
+    plan.iter()
+        .flat_map(|d| d.variants())
+        .enumerate()
+        .filter(|(_, v)| v.problem != Problem::Womersley)
+        .map(|(i, _)| run_dir(&opts.out, i))
+        .collect()
+}
+
 /// Runs one variant; scene runs write into `runs/<index>` under `out`.
 fn run_variant(v: &Variant, i: usize, out: &Path) -> (Outcome, scene::Trace) {
     match v.problem {
         Problem::Womersley => (womersley::run(&v.knobs, v.horizon), scene::Trace::default()),
-        p => scene::run(
-            p,
-            &v.knobs,
-            v.horizon,
-            &out.join("runs").join(format!("{i:03}")),
-        ),
+        p => scene::run(p, &v.knobs, v.horizon, &run_dir(out, i)),
     }
 }
 
@@ -153,19 +167,18 @@ fn write_outputs(
     opts: &AccuracyOptions,
 ) -> Result<Vec<PathBuf>, String> {
     let outputs = [
-        ("accuracy.csv", table::csv_text(records)?.into_bytes()),
-        ("pareto.png", pareto::png(records, problems)?),
+        (OUTPUT_FILES[0], table::csv_text(records)?.into_bytes()),
+        (OUTPUT_FILES[1], pareto::png(records, problems)?),
         (
-            "accuracy.md",
+            OUTPUT_FILES[2],
             report::markdown(records, &opts.command).into_bytes(),
         ),
     ];
-    let mut files = Vec::new();
-    for (name, bytes) in outputs {
-        let path = opts.out.join(name);
-        crate::output::write_atomic(&path, &bytes)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        files.push(path);
-    }
-    Ok(files)
+    // All three or none: a table without its report would pass for a finished study.
+    let files: Vec<(PathBuf, &[u8])> = outputs
+        .iter()
+        .map(|(name, bytes)| (opts.out.join(name), bytes.as_slice()))
+        .collect();
+    crate::output::write_all_or_none(&files).map_err(|e| e.to_string())?;
+    Ok(files.into_iter().map(|(p, _)| p).collect())
 }

@@ -11,7 +11,7 @@ use super::outcome::{Errors, Outcome, Status};
 use crate::compare::series::Series;
 use crate::model::Model;
 use crate::output::RunFolder;
-use crate::scene::load_scene;
+use crate::scene::parse_scene;
 use crate::simulation::{self, NoProgress, RunError, RunOptions};
 
 /// dt the binding limit is probed at: the default penalty stiffness K = 0.01 g/cm² / dt² makes
@@ -80,13 +80,28 @@ fn overrides(problem: Problem, k: &Knobs, horizon: f64, dt: f64) -> Vec<String> 
     sets
 }
 
+/// The text of `origin` (a scene of `scene_of`), compiled in: the study measures the shipped
+/// scenes from any working directory (their waveforms have built-in copies too).
+fn scene_text(origin: &str) -> &'static str {
+    match origin {
+        "cases/normal.toml" => include_str!("../../cases/normal.toml"),
+        "cases/open_pressure.toml" => include_str!("../../cases/open_pressure.toml"),
+        _ => unreachable!("scene_of names only the two scenes above"),
+    }
+}
+
 /// The model of `k`: probed once for its binding limit, then built at `dt_factor` of it.
 fn model(problem: Problem, k: &Knobs, horizon: f64) -> Result<Model, String> {
-    let path = Path::new(scene_of(problem).0);
+    let origin = scene_of(problem).0;
+    let path = Path::new(origin);
     let build = |dt: f64| {
-        load_scene(path, &overrides(problem, k, horizon, dt))
-            .and_then(|s| Model::from_scene(&s))
-            .map_err(|e| format!("{} (run the study from the repository root)", e))
+        parse_scene(
+            scene_text(origin),
+            origin,
+            &overrides(problem, k, horizon, dt),
+        )
+        .and_then(|s| Model::from_scene(&s))
+        .map_err(|e| e.to_string())
     };
     let probe = build(PROBE_DT)?;
     let limit = probe
