@@ -49,17 +49,15 @@ pub(super) fn can_make_folder(dir: &Path, flag: &str) -> Result<(), CliError> {
             }
         }
     }
-    if !existing.is_dir() {
-        let what = if existing == dir {
-            "a file"
-        } else {
-            "below a file"
-        };
-        let e = std::io::Error::new(
-            std::io::ErrorKind::AlreadyExists,
-            format!("{} is {what}, not a folder", existing.display()),
-        );
+    if existing == dir && !dir.is_dir() {
+        let e = std::io::Error::new(std::io::ErrorKind::AlreadyExists, "not a folder");
         return Err(cannot("create", e));
+    }
+    if !existing.is_dir() {
+        // Below a file: the system's own words ("Not a directory"); nothing can be made.
+        if let Err(e) = std::fs::create_dir(dir) {
+            return Err(cannot("create", e));
+        }
     }
     let verb = if existing == dir {
         "write into"
