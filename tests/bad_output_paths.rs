@@ -279,3 +279,24 @@ fn the_quick_study_runs_outside_the_repository() {
         .collect();
     assert!(files.iter().all(|f| f.is_file()));
 }
+
+#[test]
+fn emit_slurm_refuses_to_overwrite_its_scene_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("e");
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    let scene = dir.join("scenes/wall.damping=0.toml");
+    let text = std::fs::read_to_string("cases/default.toml").unwrap();
+    std::fs::write(&scene, &text).unwrap();
+    let out = ibvessel(&[
+        "sweep",
+        path(&scene),
+        "--vary",
+        "wall.damping=0,1",
+        "--emit-slurm",
+        path(&dir),
+    ]);
+    assert_refused("emit over the scene", &out, &[path(&scene), "--emit-slurm"]);
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), text);
+    assert_eq!(names(&dir), ["scenes"]);
+}

@@ -75,6 +75,17 @@ pub(super) fn emit_slurm(dir: &Path, args: &SweepArgs, plan: &Plan) -> Result<u8
             dir.display()
         )));
     }
+    if let Some(scene) = args.scene.as_deref() {
+        // The scene would be overwritten by a resolved variant or the sweep's own files.
+        let mut outputs: Vec<PathBuf> = variants
+            .iter()
+            .map(|v| dir.join("scenes").join(format!("{}.toml", v.name)))
+            .collect();
+        outputs.extend(["variants.txt", "sweep.slurm", "sweep.json"].map(|n| dir.join(n)));
+        for output in &outputs {
+            super::super::output_paths::keeps_input_as(scene, output, "--emit-slurm")?;
+        }
+    }
     super::super::output_folder(dir, "--emit-slurm")?;
     let io = |p: &Path, e: std::io::Error| {
         CliError::failed(format!("cannot write {}: {e}", p.display()))
