@@ -37,6 +37,15 @@ pub enum VesselError {
         column: Option<String>,
         message: String,
     },
+    /// A `[vessel]` key whose value does not suit the centerline file (placement, layout,
+    /// units, the radius keys); `key` is its path under `vessel.`, so the scene layer can
+    /// report the key's own line (or the `--set` that gave it), not the file's as a column.
+    #[error("{file}: vessel.{key}{}{message}", if message.starts_with('=') { " " } else { ": " })]
+    CenterlineKey {
+        file: String,
+        key: String,
+        message: String,
+    },
 }
 
 /// `:LINE`, or nothing for a problem with the file as a whole (line 0).

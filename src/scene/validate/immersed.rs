@@ -245,6 +245,12 @@ fn centerline(scene: &Scene, v: &crate::vessel::VesselSpec, p: &mut Problems) {
     let kernel = scene.ib.clone().unwrap_or_default().kernel.kernel();
     let reach = 0.5 * kernel.support() as f64;
     if let Some(Err(e)) = crate::vessel::centerline::scene_walls(v, h, reach) {
-        p.push("vessel.centerline", format!("vessel.centerline: {e}"));
+        // A key's own error is reported at that key (its line, or the `--set` that gave it).
+        match &e {
+            crate::vessel::VesselError::CenterlineKey { key, .. } => {
+                p.push(format!("vessel.{key}"), e.to_string())
+            }
+            _ => p.push("vessel.centerline", format!("vessel.centerline: {e}")),
+        }
     }
 }

@@ -18,7 +18,7 @@
 
 use super::checks;
 use super::spline::{linear, CenterlineSpline};
-use super::{err, PlanarCenterline};
+use super::{err, key_err, PlanarCenterline, MAX_LENGTH_CM};
 use crate::vessel::geometry::{dist, resample_parameters, SegmentKind, WallCurve};
 use crate::vessel::shape::VesselLayout;
 use crate::vessel::VesselError;
@@ -43,25 +43,38 @@ enum Piece {
 }
 
 fn check_options(o: &BuildOptions, source: &str) -> Result<(), VesselError> {
-    let key = |k: &str, v: f64, what: &str| err(source, 0, Some(k), format!("= {v}: {what}"));
+    let key = |k: &str, v: f64, what: &str| {
+        key_err(source, k, format!("= {}: {what}", crate::units::compact(v)))
+    };
     if !(o.ds.is_finite() && o.ds > 0.0) {
         return Err(key("ds", o.ds, "must be finite and > 0"));
     }
     if !(o.h.is_finite() && o.h > 0.0) {
-        return Err(key("domain.h", o.h, "must be finite and > 0"));
+        return Err(err(
+            source,
+            0,
+            None,
+            format!("mesh width h = {}: must be finite and > 0", o.h),
+        ));
     }
-    if !(o.radius_scale.is_finite() && o.radius_scale > 0.0) {
+    if !(o.radius_scale.is_finite() && o.radius_scale > 0.0 && o.radius_scale <= MAX_LENGTH_CM) {
         return Err(key(
             "radius_scale",
             o.radius_scale,
-            "must be finite and > 0",
+            &format!(
+                "must be finite, > 0 and ≤ {}",
+                crate::units::compact(MAX_LENGTH_CM)
+            ),
         ));
     }
-    if !(o.extend_ends.is_finite() && o.extend_ends >= 0.0) {
+    if !(o.extend_ends.is_finite() && o.extend_ends >= 0.0 && o.extend_ends <= MAX_LENGTH_CM) {
         return Err(key(
             "extend_ends",
             o.extend_ends,
-            "must be finite and ≥ 0 (cm)",
+            &format!(
+                "must be finite, ≥ 0 and ≤ {} (cm)",
+                crate::units::compact(MAX_LENGTH_CM)
+            ),
         ));
     }
     Ok(())

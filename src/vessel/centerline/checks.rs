@@ -2,8 +2,8 @@
 //! periodic wrap. Each failure is an error naming the file and, where it applies, the line.
 
 use super::build_io::{BuildOptions, DomainSide, EndPlacement};
-use super::err;
 use super::spline::CenterlineSpline;
+use super::{err, key_err};
 use crate::vessel::geometry::{dist, WallCurve};
 use crate::vessel::VesselError;
 
@@ -99,10 +99,9 @@ pub(super) fn ends_line_up(
     source: &str,
 ) -> Result<f64, VesselError> {
     let fail = |m: String| {
-        err(
+        key_err(
             source,
-            0,
-            Some("layout"),
+            "layout",
             format!("{m}: in the periodic box the ends must line up through the wrap; use layout = \"open\" for a vessel with an inlet and an outlet"),
         )
     };

@@ -1,8 +1,8 @@
 //! Custom vessels from the centerline files of the tools researchers use (formats:
 //! geometry/README.md).
 //!
-//! Reading and building are separate layers. [`load`] detects the format (by extension, then
-//! by content), reads it into one [`Centerline`] — 3D points, radii, extra per-point columns,
+//! Reading and building are separate layers. [`load`] detects the format (by extension:
+//! no content sniffing), reads it into one [`Centerline`] — 3D points, radii, extra per-point columns,
 //! the source line of every point — converts units and projects a 3D centerline onto its
 //! best-fit plane. [`build::build_walls`] then smooths it, offsets the walls, places the vessel
 //! in the domain and checks the result. Every error names the file, the line and the column or
@@ -14,6 +14,7 @@ mod checks;
 mod csv_table;
 mod dat;
 pub mod ib2d;
+mod markups;
 mod mid;
 mod placement;
 mod plane;
@@ -74,7 +75,12 @@ pub enum Format {
     VmtkDat,
     /// SimVascular path (`.pth` XML).
     SimVascularPath,
+    /// 3D Slicer markups (`.mrk.json`): a curve, with Extract Centerline's `Radius`.
+    SlicerMarkups,
 }
+
+/// The formats read, for the message refusing any other.
+const SUPPORTED: &str = ".csv, .vtp/.vtk (VMTK, 3D Slicer's Extract Centerline model), .mrk.json (3D Slicer curve), .dat (VMTK) or .pth (SimVascular)";
 
 /// Per-point columns that set a wall coefficient of the arterial points in place of the
 /// `[wall]` key of the same name (CGS units, as the key: stiffness dyn/cm³, damping
@@ -195,19 +201,27 @@ pub fn read(path: impl AsRef<Path>) -> Result<Centerline, VesselError> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    match detect(ext.as_deref(), &bytes) {
-        Some(Format::Vtk) => vtk::read(path, &file, &bytes),
-        Some(format) => {
-            let text = String::from_utf8(bytes)
-                .map_err(|_| err(&file, 0, None, "not UTF-8 text"))?;
-            parse(&text, &file, format)
-        }
-        None => Err(err(
+    let format = detect(ext.as_deref()).ok_or_else(|| {
+        let what = match ext.as_deref() {
+            Some("vertex") => " (an IB2d .vertex file holds a structure's points, both walls, not a centerline: `ibvessel geometry --export ib2d` writes them from one)".to_string(),
+            Some("fcsv") => " (3D Slicer's legacy point list: save the markups as .mrk.json)".to_string(),
+            Some(e) => format!(" `.{e}`"),
+            None => " (no extension)".to_string(),
+        };
+        err(
             &file,
             0,
             None,
-            "unknown centerline format: expected .csv, .vtp/.vtk (VMTK, 3D Slicer), .dat (VMTK) or .pth (SimVascular); IB2d .vertex files are structures (`ibvessel geometry`)",
-        )),
+            format!("unsupported centerline format{what}: give {SUPPORTED}"),
+        )
+    })?;
+    match format {
+        Format::Vtk => vtk::read(path, &file, &bytes),
+        format => {
+            let text =
+                String::from_utf8(bytes).map_err(|_| err(&file, 0, None, "not UTF-8 text"))?;
+            parse(&text, &file, format)
+        }
     }
 }
 
@@ -217,33 +231,21 @@ pub fn parse(text: &str, source: &str, format: Format) -> Result<Centerline, Ves
         Format::Csv => csv_table::parse(text, source),
         Format::VmtkDat => dat::parse(text, source),
         Format::SimVascularPath => pth::parse(text, source),
+        Format::SlicerMarkups => markups::parse(text, source),
         Format::Vtk => vtk::parse_text(text, source),
     }
 }
 
-/// The format from the extension, else from the first bytes.
-fn detect(ext: Option<&str>, bytes: &[u8]) -> Option<Format> {
-    match ext {
-        Some("csv") => return Some(Format::Csv),
-        Some("vtp" | "vtk") => return Some(Format::Vtk),
-        Some("dat") => return Some(Format::VmtkDat),
-        Some("pth") => return Some(Format::SimVascularPath),
-        _ => {}
-    }
-    let head = String::from_utf8_lossy(&bytes[..bytes.len().min(512)]);
-    let head = head.trim_start();
-    if head.starts_with("# vtk DataFile") || head.contains("<VTKFile") {
-        Some(Format::Vtk)
-    } else if head.contains("<path") || head.contains("<format") {
-        Some(Format::SimVascularPath)
-    } else if head
-        .lines()
-        .find(|l| !l.trim().is_empty() && !l.starts_with('#'))?
-        .contains(',')
-    {
-        Some(Format::Csv)
-    } else {
-        Some(Format::VmtkDat)
+/// The format from the extension. Content is not sniffed: a file of another format read as
+/// CSV or as a VMTK table would fail with a message about headers it never meant to have.
+fn detect(ext: Option<&str>) -> Option<Format> {
+    match ext? {
+        "csv" => Some(Format::Csv),
+        "vtp" | "vtk" => Some(Format::Vtk),
+        "dat" => Some(Format::VmtkDat),
+        "pth" => Some(Format::SimVascularPath),
+        "json" => Some(Format::SlicerMarkups),
+        _ => None,
     }
 }
 
@@ -257,14 +259,28 @@ pub fn load(
     prepare(c, options)
 }
 
+/// Largest coordinate, radius or length accepted, in cm (10 km): far beyond any vessel, small
+/// enough that distances between points and the messages that print them stay sane (a
+/// 1.3e300 coordinate made its neighbour "repeat the point before it").
+pub const MAX_LENGTH_CM: f64 = 1e6;
+
+/// The error for a `[vessel]` key whose value does not suit the centerline (`key` without
+/// the `vessel.` prefix): the scene layer reports it at that key's line.
+pub(crate) fn key_err(file: &str, key: &str, message: impl Into<String>) -> VesselError {
+    VesselError::CenterlineKey {
+        file: file.to_string(),
+        key: key.to_string(),
+        message: message.into(),
+    }
+}
+
 /// Units, radius and plane of a read centerline.
 pub fn prepare(mut c: Centerline, options: &LoadOptions) -> Result<PlanarCenterline, VesselError> {
     let units = match (c.declared_units, options.units) {
         (Some(d), Some(o)) if d != o => {
-            return Err(err(
+            return Err(key_err(
                 &c.source,
-                0,
-                Some("units"),
+                "units",
                 format!(
                     "the file's columns are in {} but the scene says units = \"{}\": remove the scene key or fix the header",
                     d.name(),
@@ -276,9 +292,23 @@ pub fn prepare(mut c: Centerline, options: &LoadOptions) -> Result<PlanarCenterl
         (None, o) => o.unwrap_or_default(),
     };
     let k = units.to_cm();
-    for p in &mut c.points {
+    for (i, p) in c.points.iter_mut().enumerate() {
         for v in p.iter_mut() {
             *v *= k;
+        }
+        if p.iter().any(|v| v.abs() > MAX_LENGTH_CM) {
+            return Err(err(
+                &c.source,
+                c.lines[i],
+                None,
+                format!(
+                    "point {i} at ({}, {}, {}) cm: coordinates must lie within ±{} cm",
+                    crate::units::compact(p[0]),
+                    crate::units::compact(p[1]),
+                    crate::units::compact(p[2]),
+                    crate::units::compact(MAX_LENGTH_CM)
+                ),
+            ));
         }
     }
     if c.points.len() < 2 {
@@ -289,42 +319,23 @@ pub fn prepare(mut c: Centerline, options: &LoadOptions) -> Result<PlanarCenterl
             format!("{} centerline points; need at least 2", c.points.len()),
         ));
     }
-    let radius = match (c.radius.take(), options) {
-        (Some(r), LoadOptions { radius: None, radius_table: None, .. }) => {
-            r.into_iter().map(|v| v * k).collect()
-        }
-        (_, LoadOptions { radius: Some(r), radius_table: None, .. }) => vec![*r; c.points.len()],
-        (_, LoadOptions { radius: None, radius_table: Some(t), .. }) => {
-            radius_from_table(&c.points, t, &c.source)?
-        }
-        (None, LoadOptions { radius: None, radius_table: None, .. }) => {
-            return Err(err(
-                &c.source,
-                0,
-                Some("radius"),
-                "the file has no radii: give the scene key `centerline_radius = R` (cm) or `centerline_radius_table = [[fraction, R], ...]`",
-            ))
-        }
-        (_, _) => {
-            return Err(err(
-                &c.source,
-                0,
-                Some("radius"),
-                "give either `centerline_radius` or `centerline_radius_table`, not both",
-            ))
-        }
-    };
+    let (radius, mut warnings) = radii(&mut c, options, k)?;
     for (i, r) in radius.iter().enumerate() {
-        if !(r.is_finite() && *r > 0.0) {
+        if !(r.is_finite() && *r > 0.0 && *r <= MAX_LENGTH_CM) {
             return Err(err(
                 &c.source,
                 c.lines[i],
                 Some("radius"),
-                format!("radius {r} at point {i}: must be finite and > 0"),
+                format!(
+                    "radius {} cm at point {i}: must be finite, > 0 and ≤ {} cm",
+                    crate::units::compact(*r),
+                    crate::units::compact(MAX_LENGTH_CM)
+                ),
             ));
         }
     }
-    let (points, mut warnings) = plane::project(&c.points, &radius, &c.source)?;
+    let (points, plane_warnings) = plane::project(&c.points, &radius, &c.source)?;
+    warnings.extend(plane_warnings);
     warnings.extend(column_near_misses(&c.columns, &c.source));
     Ok(PlanarCenterline {
         points,
@@ -336,26 +347,102 @@ pub fn prepare(mut c: Centerline, options: &LoadOptions) -> Result<PlanarCenterl
     })
 }
 
-/// Radii from (arclength fraction, radius) pairs, linear between them, constant beyond.
+/// The radius at each point (cm): the file's, or the scene's `centerline_radius` or
+/// `centerline_radius_table`. A scene key beside a file with radii replaces them, with a
+/// warning saying so (the key is explicit, but it may have been meant for a file without).
+fn radii(
+    c: &mut Centerline,
+    options: &LoadOptions,
+    k: f64,
+) -> Result<(Vec<f64>, Vec<String>), VesselError> {
+    let own = c.radius.take();
+    let radius = match (&own, options.radius, &options.radius_table) {
+        (Some(r), None, None) => return Ok((r.iter().map(|v| v * k).collect(), Vec::new())),
+        (_, Some(_), Some(_)) => {
+            return Err(key_err(
+                &c.source,
+                "centerline_radius",
+                "give either `centerline_radius` or `centerline_radius_table`, not both",
+            ))
+        }
+        (None, None, None) => {
+            return Err(err(
+                &c.source,
+                0,
+                Some("radius"),
+                "the file has no radii: give the scene key `centerline_radius = R` (cm) or `centerline_radius_table = [[fraction, R], ...]`",
+            ))
+        }
+        (_, Some(r), None) => {
+            if !(r.is_finite() && r > 0.0 && r <= MAX_LENGTH_CM) {
+                return Err(key_err(
+                    &c.source,
+                    "centerline_radius",
+                    format!(
+                        "= {}: must be finite, > 0 and ≤ {} cm",
+                        crate::units::compact(r),
+                        crate::units::compact(MAX_LENGTH_CM)
+                    ),
+                ));
+            }
+            vec![r; c.points.len()]
+        }
+        (_, None, Some(t)) => radius_from_table(&c.points, t, &c.source)?,
+    };
+    let warnings = match own {
+        Some(_) => vec![format!(
+            "{}: the file has its own radii; vessel.{} replaces them (remove the key to use the file's, or scale them with vessel.radius_scale)",
+            c.source,
+            if options.radius.is_some() { "centerline_radius" } else { "centerline_radius_table" }
+        )],
+        None => Vec::new(),
+    };
+    Ok((radius, warnings))
+}
+
+/// Radii from (arclength fraction, radius) pairs, linear between them. The fractions must
+/// run strictly increasing from 0 (the first point) to 1 (the last), so the table says the
+/// radius everywhere rather than being stretched constant past its ends.
 fn radius_from_table(
     points: &[[f64; 3]],
     table: &[[f64; 2]],
     source: &str,
 ) -> Result<Vec<f64>, VesselError> {
-    let bad = |m: String| err(source, 0, Some("centerline_radius_table"), m);
-    if table.is_empty() {
-        return Err(bad("is empty: give [[fraction, radius], ...]".into()));
+    let bad = |m: String| key_err(source, "centerline_radius_table", m);
+    let n = crate::units::compact;
+    if table.len() < 2 {
+        return Err(bad(format!(
+            "has {} entries: give [[0, R0], ..., [1, R1]] (arclength fraction, radius in cm) from the first point (0) to the last (1)",
+            table.len()
+        )));
+    }
+    if let Some(e) = table
+        .iter()
+        .find(|e| !(e[0].is_finite() && e[1].is_finite() && e[1] > 0.0 && e[1] <= MAX_LENGTH_CM))
+    {
+        return Err(bad(format!(
+            "entry [{}, {}]: fractions and radii must be finite, radii > 0 and ≤ {} cm",
+            n(e[0]),
+            n(e[1]),
+            n(MAX_LENGTH_CM)
+        )));
     }
     for w in table.windows(2) {
-        if w[1][0].is_nan() || w[1][0] <= w[0][0] {
+        if w[1][0] <= w[0][0] {
             return Err(bad(format!(
                 "fractions must increase ({} after {})",
-                w[1][0], w[0][0]
+                n(w[1][0]),
+                n(w[0][0])
             )));
         }
     }
-    if table.iter().flatten().any(|v| !v.is_finite()) {
-        return Err(bad("values must be finite".into()));
+    let (first, last) = (table[0][0], table[table.len() - 1][0]);
+    if first != 0.0 || last != 1.0 {
+        return Err(bad(format!(
+            "fractions run from {} to {}: they are arclength fractions and must run from 0 (the first point) to 1 (the last)",
+            n(first),
+            n(last)
+        )));
     }
     let mut s = vec![0.0];
     for w in points.windows(2) {

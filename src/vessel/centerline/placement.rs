@@ -3,7 +3,8 @@
 //! after scaling and rotating centres the vessel's bounding box (centerline ± radius) in the
 //! domain and requires `margin` cm free around it.
 
-use super::err;
+use super::{key_err, MAX_LENGTH_CM};
+use crate::units::compact;
 use crate::vessel::VesselError;
 use serde::{Deserialize, Serialize};
 
@@ -51,21 +52,43 @@ impl Placement {
         domain: [[f64; 2]; 2],
         source: &str,
     ) -> Result<(), VesselError> {
-        let key = |k: &str| format!("placement.{k}");
-        let bad = |k: &str, m: String| err(source, 0, Some(&key(k)), m);
-        if !(self.scale.is_finite() && self.scale > 0.0) {
+        let bad = |k: &str, m: String| key_err(source, &format!("placement.{k}"), m);
+        // Bounded like the file's coordinates, so the placed vessel's stay sane too.
+        if !(self.scale.is_finite() && self.scale > 0.0 && self.scale <= MAX_LENGTH_CM) {
             return Err(bad(
                 "scale",
-                format!("= {}: must be finite and > 0", self.scale),
+                format!(
+                    "= {}: must be finite, > 0 and ≤ {}",
+                    compact(self.scale),
+                    compact(MAX_LENGTH_CM)
+                ),
             ));
         }
-        if !self.rotate.is_finite() || self.translate.iter().any(|v| !v.is_finite()) {
-            return Err(bad("rotate", "rotate and translate must be finite".into()));
+        if !self.rotate.is_finite() {
+            return Err(bad("rotate", format!("= {}: must be finite", self.rotate)));
         }
-        if !(self.margin.is_finite() && self.margin >= 0.0) {
+        if let Some(v) = self
+            .translate
+            .iter()
+            .find(|v| !(v.is_finite() && v.abs() <= MAX_LENGTH_CM))
+        {
+            return Err(bad(
+                "translate",
+                format!(
+                    "has {}: must be finite and within ±{} cm",
+                    compact(*v),
+                    compact(MAX_LENGTH_CM)
+                ),
+            ));
+        }
+        if !(self.margin.is_finite() && self.margin >= 0.0 && self.margin <= MAX_LENGTH_CM) {
             return Err(bad(
                 "margin",
-                format!("= {}: must be finite and ≥ 0", self.margin),
+                format!(
+                    "= {}: must be finite, ≥ 0 and ≤ {} cm",
+                    compact(self.margin),
+                    compact(MAX_LENGTH_CM)
+                ),
             ));
         }
         if self.fit && self.translate != [0.0; 2] {

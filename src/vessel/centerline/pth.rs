@@ -59,6 +59,9 @@ pub(super) fn parse(text: &str, source: &str) -> Result<Centerline, VesselError>
     };
     // Depth inside <path_points> of the first <path_element>, and whether we are in a point.
     let (mut in_points, mut in_point, mut elements) = (false, false, 0usize);
+    // Elements open at the cursor (name, line): quick-xml reaches the end of a cut-off file
+    // without complaint, so a file truncated mid-path would pass as a shorter centerline.
+    let mut open: Vec<(String, usize)> = Vec::new();
     loop {
         let offset = reader.buffer_position() as usize;
         let event = reader.read_event().map_err(|e| {
@@ -69,6 +72,16 @@ pub(super) fn parse(text: &str, source: &str) -> Result<Centerline, VesselError>
                 format!("malformed XML: {e}"),
             )
         })?;
+        match &event {
+            Event::Start(e) => open.push((
+                String::from_utf8_lossy(e.name().as_ref()).into_owned(),
+                line_of(text, offset),
+            )),
+            Event::End(_) => {
+                open.pop();
+            }
+            _ => {}
+        }
         match event {
             Event::Start(e) | Event::Empty(e) => match e.name().as_ref() {
                 b"path_element" => elements += 1,
@@ -94,6 +107,14 @@ pub(super) fn parse(text: &str, source: &str) -> Result<Centerline, VesselError>
             Event::Eof => break,
             _ => {}
         }
+    }
+    if let Some((name, line)) = open.last() {
+        return Err(err(
+            source,
+            line_of(text, text.len()),
+            None,
+            format!("malformed XML: the file ends inside <{name}> (opened at line {line}): it is truncated"),
+        ));
     }
     if elements == 0 {
         return Err(err(

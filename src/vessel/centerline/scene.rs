@@ -61,15 +61,16 @@ pub fn open_lumens(
     Some(walls.and_then(|w| {
         let [a, b] = w.ends;
         if a.side == b.side {
-            return Err(VesselError::Centerline {
-                file: spec.centerline.clone().unwrap_or_default(),
-                line: 0,
-                column: Some("layout".into()),
-                message: format!(
+            // The file's course (or its placement) is at fault, not a key: a file error.
+            return Err(super::err(
+                spec.centerline.as_deref().unwrap_or_default(),
+                0,
+                None,
+                format!(
                     "both ends meet the {} side; the open layout takes the inlet (the first end) and the outlets (the last end) on two different sides: turn one end towards another side (placement.rotate, extend_ends, or a straight run at the end of the file)",
                     a.side.name()
                 ),
-            });
+            ));
         }
         let along = |e: &super::build::EndPlacement| match e.side {
             DomainSide::West | DomainSide::East => e.center[1],

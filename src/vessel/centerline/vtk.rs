@@ -23,7 +23,7 @@ pub(super) fn parse_text(text: &str, source: &str) -> Result<Centerline, VesselE
 
 fn from_bytes(bytes: &[u8], source: &str) -> Result<Centerline, VesselError> {
     let head = String::from_utf8_lossy(&bytes[..bytes.len().min(1024)]).to_string();
-    let vtk = if head.contains("<VTKFile") {
+    let piece = if head.contains("<VTKFile") {
         if head.contains("compressor=") {
             return Err(err(
                 source,
@@ -40,13 +40,79 @@ fn from_bytes(bytes: &[u8], source: &str) -> Result<Centerline, VesselError> {
                 "raw appended binary data is not supported: write the file in ASCII (vtkXMLPolyDataWriter.SetDataModeToAscii(), VMTK `-mode ascii`) or inline base64 (SetDataModeToBinary() with SetCompressorTypeToNone())",
             ));
         }
-        Vtk::parse_xml(bytes)
+        let vtk = Vtk::parse_xml(bytes)
+            .map_err(|e| err(source, 0, None, format!("not a readable VTK file: {e}")))?;
+        let piece = poly_piece(vtk, source)?;
+        check_declared_arrays(&piece, &declared_point_arrays(bytes), source)?;
+        piece
     } else {
-        Vtk::parse_legacy_be(bytes)
-    }
-    .map_err(|e| err(source, 0, None, format!("not a readable VTK file: {e}")))?;
-    let piece = poly_piece(vtk, source)?;
+        let vtk = Vtk::parse_legacy_be(bytes)
+            .map_err(|e| err(source, 0, None, format!("not a readable VTK file: {e}")))?;
+        poly_piece(vtk, source)?
+    };
     from_piece(piece, source)
+}
+
+/// Names of the `DataArray`s in the first piece's `<PointData>`, with their lines, as the
+/// XML declares them.
+fn declared_point_arrays(bytes: &[u8]) -> Vec<(String, usize)> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_reader(bytes);
+    let mut buf = Vec::new();
+    let (mut in_point_data, mut out) = (false, Vec::new());
+    loop {
+        let offset = reader.buffer_position() as usize;
+        match reader.read_event_into(&mut buf) {
+            Ok(Event::Start(e)) | Ok(Event::Empty(e)) => match e.name().as_ref() {
+                b"PointData" => in_point_data = true,
+                b"DataArray" if in_point_data => {
+                    if let Ok(Some(name)) = e.try_get_attribute("Name") {
+                        let line = 1 + bytes[..offset.min(bytes.len())]
+                            .iter()
+                            .filter(|&&b| b == b'\n')
+                            .count();
+                        out.push((String::from_utf8_lossy(&name.value).into_owned(), line));
+                    }
+                }
+                _ => {}
+            },
+            Ok(Event::End(e)) if e.name().as_ref() == b"PointData" => in_point_data = false,
+            Ok(Event::End(e)) if e.name().as_ref() == b"Piece" => break,
+            Ok(Event::Eof) | Err(_) => break,
+            _ => {}
+        }
+        buf.clear();
+    }
+    out
+}
+
+/// vtkio drops a point array it cannot read (values that are not numbers, or not one tuple
+/// per point) without a word: the radius would then be "missing", or a coefficient column
+/// silently the `[wall]` value. Every declared array must have come through.
+fn check_declared_arrays(
+    piece: &PolyDataPiece,
+    declared: &[(String, usize)],
+    source: &str,
+) -> Result<(), VesselError> {
+    let kept: Vec<&str> = piece
+        .data
+        .point
+        .iter()
+        .map(|a| match a {
+            Attribute::DataArray(d) => d.name.as_str(),
+            Attribute::Field { name, .. } => name.as_str(),
+        })
+        .collect();
+    let n = piece.points.len() / 3;
+    match declared.iter().find(|(name, _)| !kept.contains(&name.as_str())) {
+        Some((name, line)) => Err(err(
+            source,
+            *line,
+            Some(name),
+            format!("the point array `{name}` could not be read: it must hold numbers only, NumberOfComponents of them for each of the {n} points"),
+        )),
+        None => Ok(()),
+    }
 }
 
 fn poly_piece(vtk: Vtk, source: &str) -> Result<PolyDataPiece, VesselError> {
