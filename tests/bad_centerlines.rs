@@ -148,6 +148,7 @@ fn unsupported_formats_are_refused_naming_the_supported_ones() {
             &[
                 name,
                 "unsupported centerline format",
+                wanted,
                 ".mrk.json (3D Slicer curve)",
                 ".pth (SimVascular)",
             ],
