@@ -386,3 +386,21 @@ fn absurd_magnitudes_are_refused_in_short_numbers() {
         &["vessel.centerline_radius = 1e300: must be finite, > 0 and ≤ 1000000 cm"],
     );
 }
+
+/// A vessel scaled far beyond the domain is refused at once: its walls, thousands of domains
+/// long, took minutes and gigabytes to resample and check for crossings before.
+#[test]
+fn a_centerline_placed_outside_the_domain_is_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("good.csv"), CSV).unwrap();
+    std::fs::write(d.join("g.toml"), scene("good.csv", "")).unwrap();
+    let start = std::time::Instant::now();
+    let out = check(d, &[], "g.toml", &["vessel.placement.scale=1000"]);
+    assert!(start.elapsed().as_secs() < 10, "{:?}", start.elapsed());
+    assert_refused(
+        "scale 1000",
+        &out,
+        &["good.csv:2: point 0 lies at (0, 13000) cm after units and placement, far outside the domain [-2, 2] × [0, 16] cm"],
+    );
+}

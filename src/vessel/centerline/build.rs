@@ -166,6 +166,7 @@ pub fn build_walls(
         .collect();
     o.placement
         .apply(&mut points, &mut radius, o.domain, source)?;
+    checks::points_inside(&points, &centerline.lines, o.domain, source)?;
     let spline = CenterlineSpline::new(&points, &radius);
     let mut warnings = centerline.warnings.clone();
     let (ratio, at, min_radius) = checks::curvature(&spline, &centerline.lines, source)?;

@@ -239,3 +239,39 @@ pub(super) fn wall_gap(walls: [&WallCurve; 2]) -> f64 {
     }
     best
 }
+
+/// Every placed centerline point within the domain widened by its own size on each side: the
+/// walls around a point farther out are far outside, and resampling and crossing-checking
+/// walls thousands of domains long (`placement.scale = 1000`) took minutes and gigabytes
+/// before the end checks refused them. (Nearer points are left to those checks, which say
+/// more: a wall crossing itself, an end outside the domain.)
+pub(super) fn points_inside(
+    points: &[[f64; 2]],
+    lines: &[usize],
+    domain: [[f64; 2]; 2],
+    source: &str,
+) -> Result<(), VesselError> {
+    let inside = |p: &[f64; 2]| {
+        (0..2).all(|a| {
+            let size = domain[a][1] - domain[a][0];
+            p[a] >= domain[a][0] - size && p[a] <= domain[a][1] + size
+        })
+    };
+    match points.iter().position(|p| !inside(p)) {
+        Some(i) => Err(err(
+            source,
+            lines[i],
+            None,
+            format!(
+                "point {i} lies at ({}, {}) cm after units and placement, far outside the domain [{}, {}] × [{}, {}] cm: the vessel must lie inside it (check units, placement, or the domain)",
+                crate::units::compact(points[i][0]),
+                crate::units::compact(points[i][1]),
+                domain[0][0],
+                domain[0][1],
+                domain[1][0],
+                domain[1][1]
+            ),
+        )),
+        None => Ok(()),
+    }
+}
