@@ -255,6 +255,27 @@ fn a_broken_vtp_radius_array_is_an_error_whatever_the_radius_keys() {
 }
 
 #[test]
+fn a_short_legacy_vtk_radius_array_says_what_to_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let vtk = "# vtk DataFile Version 3.0\ncenterline\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n\
+               0 130 0 0 80 0 0 30 0\nLINES 1 4\n3 0 1 2\nPOINT_DATA 3\n\
+               SCALARS MaximumInscribedSphereRadius double 1\nLOOKUP_TABLE default\n8 8\n";
+    let extra = "units = \"mm\"\ncenterline_radius = 0.5";
+    let out = check(
+        d,
+        &[("k.vtk", vtk), ("s.toml", &scene("k.vtk", extra))],
+        "s.toml",
+        &[],
+    );
+    assert_refused(
+        "short legacy",
+        &out,
+        &["k.vtk: not a readable legacy VTK file", "POINT_DATA"],
+    );
+}
+
+#[test]
 fn placement_and_layout_errors_point_at_their_own_key() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

@@ -46,8 +46,16 @@ fn from_bytes(bytes: &[u8], source: &str) -> Result<Centerline, VesselError> {
         check_declared_arrays(&piece, &declared_point_arrays(bytes), source)?;
         piece
     } else {
-        let vtk = Vtk::parse_legacy_be(bytes)
-            .map_err(|e| err(source, 0, None, format!("not a readable VTK file: {e}")))?;
+        // vtkio's legacy parser says only which token it stopped at ("Complete": the input
+        // ended early), so say what usually causes that.
+        let vtk = Vtk::parse_legacy_be(bytes).map_err(|e| {
+            err(
+                source,
+                0,
+                None,
+                format!("not a readable legacy VTK file (vtkio: {e}): check that each count (POINTS, LINES, POINT_DATA) matches the values after it and that the file is not cut off"),
+            )
+        })?;
         poly_piece(vtk, source)?
     };
     from_piece(piece, source)
