@@ -87,6 +87,7 @@ fn vessel_key(e: &crate::vessel::VesselError) -> String {
     match e {
         crate::vessel::VesselError::InvalidSpec { key, .. } => key.clone(),
         crate::vessel::VesselError::Centerline { .. } => "vessel.centerline".to_string(),
+        crate::vessel::VesselError::CenterlineKey { key, .. } => format!("vessel.{key}"),
     }
 }
 

@@ -2,8 +2,8 @@
 //! periodic wrap. Each failure is an error naming the file and, where it applies, the line.
 
 use super::build_io::{BuildOptions, DomainSide, EndPlacement};
-use super::err;
 use super::spline::CenterlineSpline;
+use super::{err, key_err};
 use crate::vessel::geometry::{first_crossing, WallCurve};
 use crate::vessel::VesselError;
 
@@ -159,10 +159,9 @@ pub(super) fn ends_line_up(
     source: &str,
 ) -> Result<f64, VesselError> {
     let fail = |m: String| {
-        err(
+        key_err(
             source,
-            0,
-            Some("layout"),
+            "layout",
             format!("{m}: in the periodic box the ends must line up through the wrap; use layout = \"open\" for a vessel with an inlet and an outlet"),
         )
     };
@@ -266,4 +265,40 @@ pub(super) fn side_gaps(
 pub(super) fn wall_gap(walls: [&WallCurve; 2]) -> f64 {
     let curves = walls.map(|w| &w.points[..]);
     crate::proximity::smallest_distance_between(&curves).map_or(f64::INFINITY, |(d, _, _)| d)
+}
+
+/// Every placed centerline point within the domain widened by its own size on each side: the
+/// walls around a point farther out are far outside, and resampling and crossing-checking
+/// walls thousands of domains long (`placement.scale = 1000`) took minutes and gigabytes
+/// before the end checks refused them. (Nearer points are left to those checks, which say
+/// more: a wall crossing itself, an end outside the domain.)
+pub(super) fn points_inside(
+    points: &[[f64; 2]],
+    lines: &[usize],
+    domain: [[f64; 2]; 2],
+    source: &str,
+) -> Result<(), VesselError> {
+    let inside = |p: &[f64; 2]| {
+        (0..2).all(|a| {
+            let size = domain[a][1] - domain[a][0];
+            p[a] >= domain[a][0] - size && p[a] <= domain[a][1] + size
+        })
+    };
+    match points.iter().position(|p| !inside(p)) {
+        Some(i) => Err(err(
+            source,
+            lines[i],
+            None,
+            format!(
+                "point {i} lies at ({}, {}) cm after units and placement, far outside the domain [{}, {}] × [{}, {}] cm: the vessel must lie inside it (check units, placement, or the domain)",
+                crate::units::compact(points[i][0]),
+                crate::units::compact(points[i][1]),
+                domain[0][0],
+                domain[0][1],
+                domain[1][0],
+                domain[1][1]
+            ),
+        )),
+        None => Ok(()),
+    }
 }
