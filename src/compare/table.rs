@@ -8,7 +8,7 @@ use serde_json::Value;
 
 use super::series::Series;
 use super::CompareError;
-use crate::diagnostics::cycle::{last_cycle_window, loop_area};
+use crate::diagnostics::cycle::{in_window, last_cycle_window, loop_area};
 
 /// `series.csv` columns every compared run must have (the vessel columns both the periodic
 /// box and the open-boundary scenes write).
@@ -318,7 +318,8 @@ struct Window {
 }
 
 impl Window {
-    /// The rows of `series` whose time `t` lies in `window` (within 1e-9 of the period).
+    /// The rows of `series` whose time `t` lies in `window` (within 1e-9 of the period), the
+    /// initial state excepted ([`in_window`]).
     fn pick(
         series: &Series,
         t: &[f64],
@@ -327,7 +328,7 @@ impl Window {
     ) -> Result<Window, CompareError> {
         let eps = 1e-9 * period.abs().max(1e-300);
         let idx: Vec<usize> = (0..t.len())
-            .filter(|&k| t[k] >= window.0 - eps && t[k] <= window.1 + eps)
+            .filter(|&k| in_window(t[k], window, eps))
             .collect();
         let pick = |name: &str| -> Result<Vec<f64>, CompareError> {
             let c = series.required(name)?;

@@ -37,7 +37,7 @@ pub fn last_cycle(samples: &[VesselSample], period: f64) -> Option<CycleSummary>
     let (start, end) = last_cycle_window(samples.last()?.t, period)?;
     let s: Vec<&VesselSample> = samples
         .iter()
-        .filter(|x| x.t >= start - 1e-12 && x.t <= end + 1e-12)
+        .filter(|x| in_window(x.t, (start, end), 1e-12))
         .collect();
     if s.len() < 3 {
         return None;
@@ -81,6 +81,14 @@ pub fn last_cycle(samples: &[VesselSample], period: f64) -> Option<CycleSummary>
         p_transmural_max: p_max,
         p_transmural_min: p_min,
     })
+}
+
+/// Whether a sample at `t` belongs to the cycle `window` (within `eps`): never the initial
+/// state t = 0, whose pressure is not computed yet (the series writes 0 there; a first
+/// cycle's diastolic pressure read 0 mmHg and its loop closed through it) and whose flow is
+/// the rest the run starts from. A first cycle is (0, T].
+pub fn in_window(t: f64, window: (f64, f64), eps: f64) -> bool {
+    t > 0.0 && t >= window.0 - eps && t <= window.1 + eps
 }
 
 /// The last complete cycle `[k T, (k+1) T]` that ends at or before `t_end` (a sample at
@@ -149,5 +157,34 @@ mod tests {
         let exact = std::f64::consts::PI * 1.0 * 0.1 * 0.3f64.sin();
         assert!((c.hysteresis_loop_area - exact).abs() < 1e-3 * exact);
         assert!((c.diameter_change_percent - 0.2 / 0.9 * 100.0).abs() < 0.1);
+    }
+
+    #[test]
+    fn a_first_cycle_leaves_out_the_initial_state() {
+        // One cycle of p = 30 + 5 sin ωt, with the series' t = 0 row as the run writes it:
+        // the pressure not computed yet (0) and the diameter at rest.
+        let w = 2.0 * std::f64::consts::PI;
+        let samples: Vec<VesselSample> = (0..=200)
+            .map(|k| {
+                let t = k as f64 / 200.0;
+                let computed = k > 0;
+                VesselSample {
+                    t,
+                    diameter: if computed { 1.0 + 0.01 * (w * t).sin() } else { 0.9 },
+                    p_transmural: if computed { 30.0 + 5.0 * (w * t).sin() } else { 0.0 },
+                    p_target: 30.0,
+                    v_up: 0.0,
+                    v_up_target: 1.0,
+                }
+            })
+            .collect();
+        let c = last_cycle(&samples, 1.0).unwrap();
+        assert_eq!(c.cycle_start, 0.0);
+        assert!((c.p_transmural_min - 25.0).abs() < 1e-9, "{}", c.p_transmural_min);
+        assert!((c.diameter_min - 0.99).abs() < 1e-9, "{}", c.diameter_min);
+        // The loop is the cycle's own (a line here: no area), not closed through (0, 0.9).
+        assert!(c.hysteresis_loop_area.abs() < 1e-9, "{}", c.hysteresis_loop_area);
+        // A later cycle keeps its start sample.
+        assert!(in_window(1.0, (1.0, 2.0), 1e-12) && !in_window(0.0, (0.0, 1.0), 1e-12));
     }
 }

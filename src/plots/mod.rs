@@ -8,7 +8,7 @@ mod walls;
 
 use crate::compare::plots::{render_png, Line, Plot};
 use crate::compare::series::Series;
-use crate::diagnostics::cycle::{last_cycle_window, loop_area};
+use crate::diagnostics::cycle::{in_window, last_cycle_window, loop_area};
 use crate::output::{write_atomic, RunFolder};
 use std::path::PathBuf;
 
@@ -173,7 +173,7 @@ fn loop_plot(s: &Series, summary: &serde_json::Value) -> Option<(&'static str, P
     );
     let tol = 1e-9 * period;
     let points: Vec<(f64, f64)> = (0..t.len())
-        .filter(|&k| t[k] >= start - tol && t[k] <= end + tol)
+        .filter(|&k| in_window(t[k], (start, end), tol))
         .map(|k| (p[k], d[k]))
         .filter(|(p, d)| p.is_finite() && d.is_finite())
         .collect();
