@@ -238,4 +238,18 @@ fn collect_names_a_broken_summary_and_why_and_goes_on() {
     assert_eq!(o.status.code(), Some(1), "{err}");
     let unreadable = format!("{}: cannot read the run summary: ", path(&summary(1)));
     assert!(err.contains(&unreadable), "{err}");
+    // A JSON object that is no run's summary: no status, or one no run writes (both were
+    // collected as `ok`).
+    for (text, why) in [
+        (r#"{"steps": 10}"#, "it has no `status`"),
+        (r#"{"status": "bogus"}"#, "status \"bogus\""),
+        (r#"{"status": 3}"#, "status 3 is not a string"),
+    ] {
+        std::fs::write(summary(1), text).unwrap();
+        let o = ibvessel(&["sweep", "--collect", path(&dir), "--quiet"]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{text}: {err}");
+        let named = format!("{}: not a run summary: {why}", path(&summary(1)));
+        assert!(err.contains(&named), "{text}: {err}");
+    }
 }

@@ -170,8 +170,16 @@ mod tests {
                 let computed = k > 0;
                 VesselSample {
                     t,
-                    diameter: if computed { 1.0 + 0.01 * (w * t).sin() } else { 0.9 },
-                    p_transmural: if computed { 30.0 + 5.0 * (w * t).sin() } else { 0.0 },
+                    diameter: if computed {
+                        1.0 + 0.01 * (w * t).sin()
+                    } else {
+                        0.9
+                    },
+                    p_transmural: if computed {
+                        30.0 + 5.0 * (w * t).sin()
+                    } else {
+                        0.0
+                    },
                     p_target: 30.0,
                     v_up: 0.0,
                     v_up_target: 1.0,
@@ -180,10 +188,18 @@ mod tests {
             .collect();
         let c = last_cycle(&samples, 1.0).unwrap();
         assert_eq!(c.cycle_start, 0.0);
-        assert!((c.p_transmural_min - 25.0).abs() < 1e-9, "{}", c.p_transmural_min);
+        assert!(
+            (c.p_transmural_min - 25.0).abs() < 1e-9,
+            "{}",
+            c.p_transmural_min
+        );
         assert!((c.diameter_min - 0.99).abs() < 1e-9, "{}", c.diameter_min);
         // The loop is the cycle's own (a line here: no area), not closed through (0, 0.9).
-        assert!(c.hysteresis_loop_area.abs() < 1e-9, "{}", c.hysteresis_loop_area);
+        assert!(
+            c.hysteresis_loop_area.abs() < 1e-9,
+            "{}",
+            c.hysteresis_loop_area
+        );
         // A later cycle keeps its start sample.
         assert!(in_window(1.0, (1.0, 2.0), 1e-12) && !in_window(0.0, (0.0, 1.0), 1e-12));
     }

@@ -283,12 +283,21 @@ pub(super) fn collect(dir: &Path, quiet: bool) -> Result<u8, CliError> {
     finish(&dir.join("sweep.csv"), &manifest.keys, &rows, quiet)
 }
 
-/// What a summary's `status` says of how its run ended (`ok` when absent: older runs).
-fn status_of(summary: &serde_json::Value) -> Status {
-    match summary.get("status").and_then(serde_json::Value::as_str) {
-        Some("unstable") => Status::Unstable,
-        Some("interrupted") => Status::Interrupted,
-        _ => Status::Ok,
+/// What a summary's `status` says of how its run ended; `Err` for a summary without one or
+/// with a status no run writes (taken as `ok` until the nineteenth session: `{"steps": 10}`
+/// collected as a finished run).
+fn status_of(summary: &serde_json::Value) -> Result<Status, String> {
+    match summary.get("status") {
+        Some(serde_json::Value::String(s)) => match s.as_str() {
+            "ok" => Ok(Status::Ok),
+            "unstable" => Ok(Status::Unstable),
+            "interrupted" => Ok(Status::Interrupted),
+            other => Err(format!(
+                "not a run summary: status \"{other}\" (a run writes \"ok\", \"unstable\" or \"interrupted\")"
+            )),
+        },
+        Some(other) => Err(format!("not a run summary: status {other} is not a string")),
+        None => Err("not a run summary: it has no `status`".into()),
     }
 }
 
@@ -307,8 +316,9 @@ fn collected(run: &Path) -> (Status, Option<serde_json::Value>, Option<String>) 
                 broken("not a run summary (expected a JSON object)".into())
             }
             Ok(summary) => match status_of(&summary) {
-                Status::Ok => (Status::Ok, Some(summary), None),
-                other => (other, None, None),
+                Ok(Status::Ok) => (Status::Ok, Some(summary), None),
+                Ok(other) => (other, None, None),
+                Err(why) => broken(why),
             },
             Err(e) => broken(format!("cannot parse the run summary: {e}")),
         },
