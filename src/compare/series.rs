@@ -45,6 +45,7 @@ impl Series {
             }
         }
         let mut data = vec![Vec::new(); columns.len()];
+        let time = columns.iter().position(|c| c == "t");
         for (line, text) in lines {
             if text.trim().is_empty() {
                 continue;
@@ -73,6 +74,17 @@ impl Series {
                     })?
                 };
                 data[k].push(value);
+            }
+            // The cycle window, the time averages and the plots all take the rows in time.
+            if let Some(t) = time.map(|k| &data[k]) {
+                let (now, before) = (t[t.len() - 1], t.len().checked_sub(2).map(|r| t[r]));
+                if !now.is_finite() || before.is_some_and(|b| !(now > b)) {
+                    let after = before
+                        .map(|b| format!(" after t = {b}"))
+                        .unwrap_or_default();
+                    let m = format!("t = {now}{after}: the times must be finite and increase");
+                    return Err(at(line, m));
+                }
             }
         }
         Ok(Series {
@@ -125,6 +137,18 @@ mod tests {
         assert!(s.column("c").is_none());
         let e = s.required("c").unwrap_err().to_string();
         assert!(e.contains("x/series.csv") && e.contains("\"c\""), "{e}");
+        for (text, line) in [
+            ("t,a\n0,1\n0,2\n", 3),
+            ("t,a\n0,1\n1,2\n0.5,3\n", 4),
+            ("t,a\n,1\n", 2),
+        ] {
+            let e = Series::parse(text, p).unwrap_err().to_string();
+            let at = format!("x/series.csv:{line}: t = ");
+            assert!(
+                e.contains(&at) && e.contains("must be finite and increase"),
+                "{e}"
+            );
+        }
         let e = Series::parse("t,a\n0,1\n1,zz\n", p)
             .unwrap_err()
             .to_string();

@@ -235,6 +235,15 @@ pub fn metrics(run: &FinishedRun) -> Result<Metrics, CompareError> {
     let period = period(run, &mut notes);
     let (window, full_cycle) = cycle_window(t, period, &mut notes);
     let w = Window::pick(&run.series, t, window, period)?;
+    for (name, values) in [("diameter", &w.d), ("p_transmural", &w.p)] {
+        let bad = values.iter().filter(|x| !x.is_finite()).count();
+        if bad > 0 {
+            notes.push(format!(
+                "{bad} of the window's {} rows have no finite {name}: its figures cover the rest (the loop area needs every row)",
+                values.len()
+            ));
+        }
+    }
     let (d_min, d_max) = (min(&w.d), max(&w.d));
     let err: Vec<f64> = w.p.iter().zip(&w.target).map(|(a, b)| a - b).collect();
     let target_max = max(&w.target);
