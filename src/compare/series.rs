@@ -45,7 +45,6 @@ impl Series {
             }
         }
         let mut data = vec![Vec::new(); columns.len()];
-        let time = columns.iter().position(|c| c == "t");
         for (line, text) in lines {
             if text.trim().is_empty() {
                 continue;
@@ -75,23 +74,36 @@ impl Series {
                 };
                 data[k].push(value);
             }
-            // The cycle window, the time averages and the plots all take the rows in time.
-            if let Some(t) = time.map(|k| &data[k]) {
-                let (now, before) = (t[t.len() - 1], t.len().checked_sub(2).map(|r| t[r]));
-                if !now.is_finite() || before.is_some_and(|b| !(now > b)) {
-                    let after = before
-                        .map(|b| format!(" after t = {b}"))
-                        .unwrap_or_default();
-                    let m = format!("t = {now}{after}: the times must be finite and increase");
-                    return Err(at(line, m));
-                }
-            }
         }
         Ok(Series {
             path: path.to_path_buf(),
             columns,
             data,
         })
+    }
+
+    /// A run's series (`series.csv`, one row per output time): its times `t` must be finite
+    /// and increase row by row — the cycle window, the time averages and the plots take the
+    /// rows in time. An error names the line (the header is line 1; blank lines are skipped,
+    /// which no run writes).
+    pub fn times_increase(&self) -> Result<(), CompareError> {
+        let Some(t) = self.column("t") else {
+            return Ok(());
+        };
+        for (r, &now) in t.iter().enumerate() {
+            let before = r.checked_sub(1).map(|b| t[b]);
+            if !now.is_finite() || before.is_some_and(|b| !(now > b)) {
+                let after = before
+                    .map(|b| format!(" after t = {b}"))
+                    .unwrap_or_default();
+                return Err(CompareError::new(format!(
+                    "{}:{}: t = {now}{after}: the times must be finite and increase",
+                    self.path.display(),
+                    r + 2
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// Number of data rows.
@@ -142,7 +154,8 @@ mod tests {
             ("t,a\n0,1\n1,2\n0.5,3\n", 4),
             ("t,a\n,1\n", 2),
         ] {
-            let e = Series::parse(text, p).unwrap_err().to_string();
+            let s = Series::parse(text, p).unwrap();
+            let e = s.times_increase().unwrap_err().to_string();
             let at = format!("x/series.csv:{line}: t = ");
             assert!(
                 e.contains(&at) && e.contains("must be finite and increase"),

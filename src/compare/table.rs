@@ -76,6 +76,7 @@ impl FinishedRun {
         for c in REQUIRED_COLUMNS {
             series.required(c)?;
         }
+        series.times_increase()?;
         if series.len() < 2 {
             return Err(CompareError::new(format!(
                 "{}: {} data rows; at least 2 are needed",

@@ -34,16 +34,37 @@ pub(super) fn parse_vary(text: &str) -> Result<Axis, CliError> {
         ))
     })?;
     let values = split_values(list).map_err(bad)?;
-    let mut seen = HashSet::new();
+    let mut seen = HashMap::new();
     for v in &values {
-        if !seen.insert(v.as_str()) {
-            return Err(bad(format!("the value {v} is given twice")));
+        if let Some(first) = seen.insert(same_value(v), v) {
+            let both = if first == v {
+                String::new()
+            } else {
+                format!(" (as {first} and {v})")
+            };
+            return Err(bad(format!("the value {v} is given twice{both}")));
         }
     }
     Ok(Axis {
         key: path.to_string(),
         values,
     })
+}
+
+/// What makes two values of a `--vary` list the same run: their TOML value, numbers
+/// compared as numbers (`0` and `0.0`, `1` and `1e0` ran the same variant twice); text that is
+/// no TOML value by itself.
+fn same_value(v: &str) -> String {
+    match format!("v = {v}")
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+    {
+        Some(toml::Value::Integer(i)) => format!("{:?}", i as f64),
+        Some(toml::Value::Float(x)) => format!("{x:?}"),
+        Some(other) => other.to_string(),
+        None => v.trim().to_string(),
+    }
 }
 
 /// Splits `V1,V2,...` at the commas outside brackets, braces and quotes, so TOML arrays and
@@ -224,6 +245,33 @@ pub(super) fn sanitise(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_value_given_twice_in_another_spelling_is_refused() {
+        for (text, both) in [
+            (
+                "wall.damping=0,0.0",
+                "the value 0.0 is given twice (as 0 and 0.0)",
+            ),
+            (
+                "wall.damping=1,1e0",
+                "the value 1e0 is given twice (as 1 and 1e0)",
+            ),
+            ("wall.damping=1,1", "the value 1 is given twice"),
+            (
+                "domain.cells=[32, 128],[32,128]",
+                "given twice (as [32, 128] and [32,128])",
+            ),
+        ] {
+            let e = parse_vary(text)
+                .err()
+                .map(|e| e.message)
+                .unwrap_or_default();
+            assert!(e.contains(both), "{text}: {e}");
+        }
+        assert!(parse_vary("wall.damping=0,0.5,1").is_ok());
+        assert!(parse_vary("ib.kernel=\"peskin4\",\"cosine4\"").is_ok());
+    }
 
     #[test]
     fn splits_values_outside_brackets_and_quotes() {
