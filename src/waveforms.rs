@@ -19,10 +19,10 @@ const BUILTIN: [(&str, &str); 2] = [
     ),
 ];
 
-/// Loads `name` for the scene at `origin` (a path, or `<default>`) as a `quantity`, in s and
-/// cm/s or mmHg whatever units its header names. Errors name the file and line (from the
-/// waveform parser) or every place that was searched.
-pub fn load(name: &str, origin: &str, quantity: Quantity) -> Result<Waveform, String> {
+/// The places `name` is looked for, in order, for the scene at `origin`: an absolute path as
+/// it is; a relative one beside the scene file (not for `<default>`), then in the working
+/// directory.
+fn candidates(name: &str, origin: &str) -> Vec<PathBuf> {
     let given = Path::new(name);
     let mut tried: Vec<PathBuf> = Vec::new();
     if given.is_absolute() {
@@ -35,12 +35,34 @@ pub fn load(name: &str, origin: &str, quantity: Quantity) -> Result<Waveform, St
         }
         tried.push(given.to_path_buf());
     }
-    for path in &tried {
-        // Anything that exists is read, so a folder or a device is refused as such by the
-        // reader rather than reported missing.
-        if path.exists() {
-            return Waveform::from_file_as(path, None, Some(quantity)).map_err(|e| e.to_string());
-        }
+    tried
+}
+
+/// The first candidate that exists: anything that exists is read, so a folder or a device is
+/// refused as such by the reader rather than reported missing.
+fn found(tried: &[PathBuf]) -> Option<&PathBuf> {
+    tried.iter().find(|p| p.exists())
+}
+
+/// The file [`load`] reads for `name` in the scene at `origin`, made absolute (so another
+/// working directory reads the same file); `None` when it would take the built-in copy or
+/// find nothing. Only a regular file counts: a folder or a device found is refused by the
+/// reader under the name the scene gave.
+pub fn file_read(name: &str, origin: &str) -> Option<PathBuf> {
+    let tried = candidates(name, origin);
+    found(&tried)
+        .filter(|p| p.is_file())
+        .map(|p| std::path::absolute(p).unwrap_or_else(|_| p.clone()))
+}
+
+/// Loads `name` for the scene at `origin` (a path, or `<default>`) as a `quantity`, in s and
+/// cm/s or mmHg whatever units its header names. Errors name the file and line (from the
+/// waveform parser) or every place that was searched.
+pub fn load(name: &str, origin: &str, quantity: Quantity) -> Result<Waveform, String> {
+    let given = Path::new(name);
+    let tried = candidates(name, origin);
+    if let Some(path) = found(&tried) {
+        return Waveform::from_file_as(path, None, Some(quantity)).map_err(|e| e.to_string());
     }
     let file_name = given.file_name().and_then(|f| f.to_str()).unwrap_or("");
     if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == file_name) {

@@ -130,8 +130,12 @@ fn model_of_checkpoint(dir: &Path, path: &Path, c: &Checkpoint) -> Result<Model,
     // The name and origin the first run showed (a scene without `name` is named by its file).
     loaded.name = c.name.clone();
     loaded.origin = c.origin.clone();
+    // Before the model reads them: a changed centerline or waveform would silently compute
+    // other numbers than the run's first part.
+    crate::scene::inputs::unchanged(&c.inputs, &loaded.scene, &loaded.origin)
+        .map_err(CliError::input)?;
     let model = Model::from_scene(&loaded).map_err(CliError::input)?;
-    if toml::to_string(&model.scene).ok().as_deref() != Some(c.scene.as_str()) {
+    if toml::to_string(&model.written_scene()).ok().as_deref() != Some(c.scene.as_str()) {
         return Err(CliError::input(format!(
             "{}: the scene does not read back as the one the checkpoint was written with",
             scene_path.display()

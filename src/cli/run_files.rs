@@ -47,9 +47,10 @@ impl RunFiles {
         for w in model.warnings() {
             files.warn(&w)?;
         }
-        // The scene as resolved (file + overrides): a run can be repeated from its output.
+        // The scene as resolved (file + overrides, input files by their absolute paths): a run
+        // can be repeated from its output, from any folder.
         let scene = files.folder.scene();
-        match toml::to_string(&model.scene) {
+        match toml::to_string(&model.written_scene()) {
             Ok(text) => write_atomic(&scene, text.as_bytes()).map_err(|e| cannot(&scene, e))?,
             Err(e) => files.warn(&format!(
                 "warning: the resolved scene could not be written: {e}"

@@ -120,6 +120,12 @@ fn located_problem(loaded: &LoadedScene, p: crate::scene::validate::Problem) -> 
 }
 
 impl Model {
+    /// The scene as a run writes it out (`OUT/scene.toml`, a checkpoint, an emitted Slurm
+    /// scene): its input files named by the absolute paths this model read them from.
+    pub fn written_scene(&self) -> crate::scene::Scene {
+        crate::scene::inputs::with_absolute_paths(&self.scene, &self.origin)
+    }
+
     /// Assembles the model. Re-validates the scene so a hand-built [`LoadedScene`] cannot
     /// smuggle in values that would make the solver panic.
     pub fn from_scene(loaded: &LoadedScene) -> Result<Model, SceneError> {

@@ -80,8 +80,8 @@ pub fn locate_key(
     SceneError::single(diagnostic)
 }
 
-/// A scene a run wrote out (`OUT/scene.toml`): its file paths were already made relative to
-/// the working directory, so they are not taken relative to `origin` again.
+/// A scene a run wrote out (`OUT/scene.toml`): its input files are named by absolute paths
+/// (or are built-in waveforms), so they are not taken relative to `origin` again.
 pub fn parse_resolved_scene(text: &str, origin: &str) -> Result<LoadedScene, SceneError> {
     parse(text, origin, &[], false)
 }

@@ -1,6 +1,7 @@
 //! Scene files: schema, loading with located errors, `--set` overrides, validation.
 
 pub mod document;
+pub mod inputs;
 pub mod load;
 pub mod open;
 pub mod overrides;

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"IBVCKPT\n";
 /// Bumped whenever the payload's layout changes; older files are then refused by name.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 const HEADER_BYTES: usize = 8 + 4 + 8 + 4;
 /// How many checkpoints a run keeps (the newest, and the one before in case it is cut).
 const KEEP: usize = 2;
@@ -37,6 +37,8 @@ pub struct Checkpoint {
     /// The scene's name and where it came from, as the first run showed them.
     pub name: String,
     pub origin: String,
+    /// The input files the run read (centerline, waveforms): a resume refuses changed ones.
+    pub inputs: Vec<crate::scene::inputs::InputPrint>,
     /// Completed steps and the time they reached.
     pub step: usize,
     pub t: f64,

@@ -43,6 +43,8 @@ pub(super) struct Running<'m> {
     last_checkpoint: Option<usize>,
     /// The resolved scene as `OUT/scene.toml` holds it (a checkpoint carries it).
     scene_text: String,
+    /// The input files' fingerprints (a checkpoint carries them).
+    inputs: Vec<crate::scene::inputs::InputPrint>,
     started: Instant,
     /// Wall seconds spent before this process (a resumed run).
     wall_before: f64,
@@ -57,15 +59,18 @@ impl<'m> Running<'m> {
         wall_before: f64,
     ) -> Result<Self, RunError> {
         let model = sim.model;
-        let scene_text = toml::to_string(&model.scene).map_err(|e| {
+        let scene_text = toml::to_string(&model.written_scene()).map_err(|e| {
             RunError::Failed(format!("the resolved scene cannot be written out: {e}"))
         })?;
+        let inputs = crate::scene::inputs::fingerprints(&model.scene, &model.origin)
+            .map_err(RunError::Failed)?;
         Ok(Running {
             checkpoints: checkpoint::clock(model.output.checkpoint_every, model.dt),
             sim,
             folder,
             last_checkpoint: None,
             scene_text,
+            inputs,
             started,
             wall_before,
             resumed_from: None,
@@ -130,6 +135,7 @@ impl<'m> Running<'m> {
             scene: self.scene_text.clone(),
             name: model.name.clone(),
             origin: model.origin.clone(),
+            inputs: self.inputs.clone(),
             step: sim.step,
             t: sim.time(),
             wall_seconds: self.wall_seconds(),

@@ -26,43 +26,13 @@ struct ManifestVariant {
     values: Vec<String>,
 }
 
-/// The resolved scene for the cluster: `ibvessel run`'s serialisation of the scene, with its
-/// name fixed (the file stem would otherwise become the name) and relative waveform paths made
-/// absolute (they were found beside the original scene or in the working directory).
+/// The resolved scene for the cluster: `ibvessel run`'s serialisation of the scene (input
+/// files by the absolute paths the validated model read), with its name fixed (the file stem
+/// would otherwise become the name).
 pub(super) fn emitted_scene(model: &Model) -> Result<String, String> {
-    let mut scene: Scene = model.scene.clone();
+    let mut scene: Scene = model.written_scene();
     scene.name = Some(model.name.clone());
-    let base = Path::new(&model.origin)
-        .parent()
-        .filter(|_| !model.origin.starts_with('<'));
-    if let Some(d) = scene.driving.as_mut() {
-        d.inlet_waveform = absolute_waveform(&d.inlet_waveform, base);
-    }
-    if let Some(f) = scene.feedback.as_mut() {
-        f.pressure_waveform = absolute_waveform(&f.pressure_waveform, base);
-    }
     toml::to_string(&scene).map_err(|e| format!("the resolved scene could not be written: {e}"))
-}
-
-/// The file [`crate::waveforms::load`] would read, made absolute; a name it would take from
-/// the built-in waveforms stays as it is.
-fn absolute_waveform(name: &str, scene_dir: Option<&Path>) -> String {
-    let given = Path::new(name);
-    if given.is_absolute() {
-        return name.to_string();
-    }
-    let candidates = scene_dir
-        .map(|d| d.join(given))
-        .into_iter()
-        .chain([given.to_path_buf()]);
-    for c in candidates {
-        if c.is_file() {
-            if let Ok(abs) = std::fs::canonicalize(&c) {
-                return abs.display().to_string();
-            }
-        }
-    }
-    name.to_string()
 }
 
 /// `ibvessel sweep --emit-slurm DIR`: the resolved scenes, `variants.txt`, the job-array
