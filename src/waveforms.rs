@@ -55,6 +55,15 @@ pub fn file_read(name: &str, origin: &str) -> Option<PathBuf> {
         .map(|p| std::path::absolute(p).unwrap_or_else(|_| p.clone()))
 }
 
+/// Whether `path` holds exactly the built-in copy of the waveform of its file name.
+pub fn is_builtin_copy(path: &Path) -> bool {
+    let file_name = path.file_name().and_then(|f| f.to_str()).unwrap_or("");
+    let same = |text: &str| std::fs::read(path).is_ok_and(|b| b == text.as_bytes());
+    BUILTIN
+        .iter()
+        .any(|(n, text)| *n == file_name && same(text))
+}
+
 /// Loads `name` for the scene at `origin` (a path, or `<default>`) as a `quantity`, in s and
 /// cm/s or mmHg whatever units its header names. Errors name the file and line (from the
 /// waveform parser) or every place that was searched.

@@ -166,19 +166,6 @@ fn interrupted_copy(root: &Path, args: &[&str]) -> (PathBuf, PathBuf) {
     (a, b)
 }
 
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let p = e.unwrap().path();
-        let target = to.join(p.file_name().unwrap());
-        if p.is_dir() {
-            copy_dir(&p, &target);
-        } else {
-            std::fs::copy(&p, &target).unwrap();
-        }
-    }
-}
-
 /// `run --resume b` (in `dir`) is refused, naming `file` and `key`, and leaves `b` as it was.
 fn assert_resume_refused(dir: &Path, b: &Path, file: &Path, key: &str, why: &str) {
     let log = std::fs::read(b.join("log.txt")).unwrap();
@@ -228,7 +215,9 @@ fn a_resume_refuses_a_changed_or_vanished_waveform() {
     std::fs::remove_file(&waveform).unwrap();
     assert_resume_refused(&root, &b, &waveform, key, "is gone");
     std::fs::write(&waveform, &original).unwrap();
-    assert_resumes_to(&root.join("sc"), &a, &b);
+    // From the project folder, whose cases/data/aorta_pressure.csv is the built-in copy the
+    // run used for the feedback: accepted.
+    assert_resumes_to(project(), &a, &b);
 }
 
 #[test]

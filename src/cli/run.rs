@@ -135,7 +135,7 @@ fn model_of_checkpoint(dir: &Path, path: &Path, c: &Checkpoint) -> Result<Model,
     crate::scene::inputs::unchanged(&c.inputs, &loaded.scene, &loaded.origin)
         .map_err(CliError::input)?;
     let model = Model::from_scene(&loaded).map_err(CliError::input)?;
-    if toml::to_string(&model.written_scene()).ok().as_deref() != Some(c.scene.as_str()) {
+    if toml::to_string(&model.scene).ok().as_deref() != Some(c.scene.as_str()) {
         return Err(CliError::input(format!(
             "{}: the scene does not read back as the one the checkpoint was written with",
             scene_path.display()

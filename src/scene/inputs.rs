@@ -131,7 +131,9 @@ pub fn unchanged(recorded: &[InputPrint], scene: &Scene, origin: &str) -> Result
         let was = recorded.iter().find(|r| r.key == key);
         let now = name.file(origin).filter(|p| p.is_file());
         let Some(was) = was else {
-            if let Some(now) = now {
+            // The shipped file (`cases/data/` in the working directory) reads as the built-in
+            // copy the run used.
+            if let Some(now) = now.filter(|p| !crate::waveforms::is_builtin_copy(p)) {
                 return Err(format!(
                     "{}: {key} now reads this file; the run used the built-in copy: {how}",
                     now.display()

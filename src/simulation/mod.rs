@@ -111,6 +111,9 @@ pub fn resume(
     let mut running = Running::new(sim, folder, started, checkpoint.wall_seconds)?;
     running.checkpoints = checkpoint.clock;
     running.resumed_from = Some(checkpoint.step);
+    // The same run: its later checkpoints carry the scene and input files it started with,
+    // even where this folder would now name a waveform differently (resumed from elsewhere).
+    running.continues(checkpoint.scene, checkpoint.inputs);
     running.run_to_end(recorder, opts, progress)
 }
 

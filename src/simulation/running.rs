@@ -77,6 +77,12 @@ impl<'m> Running<'m> {
         })
     }
 
+    /// A resumed run: the scene text and input files of the run it continues.
+    pub fn continues(&mut self, scene: String, inputs: Vec<crate::scene::inputs::InputPrint>) {
+        self.scene_text = scene;
+        self.inputs = inputs;
+    }
+
     fn wall_seconds(&self) -> f64 {
         self.wall_before + self.started.elapsed().as_secs_f64()
     }

@@ -30,3 +30,17 @@ pub fn stderr(o: &Output) -> String {
 pub fn path(p: &Path) -> &str {
     p.to_str().expect("UTF-8 temporary path")
 }
+
+/// Copies the folder `from` (files and subfolders) to `to`: a run folder to resume elsewhere.
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        let target = to.join(p.file_name().unwrap());
+        if p.is_dir() {
+            copy_dir(&p, &target);
+        } else {
+            std::fs::copy(&p, &target).unwrap();
+        }
+    }
+}
