@@ -92,7 +92,8 @@ impl Series {
         };
         for (r, &now) in t.iter().enumerate() {
             let before = r.checked_sub(1).map(|b| t[b]);
-            if !now.is_finite() || before.is_some_and(|b| !(now > b)) {
+            // `before` passed this test itself: finite, so `<=` is the negation of `>`.
+            if !now.is_finite() || before.is_some_and(|b| now <= b) {
                 let after = before
                     .map(|b| format!(" after t = {b}"))
                     .unwrap_or_default();
