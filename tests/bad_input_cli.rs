@@ -7,7 +7,6 @@ use common::*;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Output;
 use std::time::SystemTime;
 
 const CHANNEL: &str = "cases/flows/poiseuille_body_force.toml";
@@ -16,17 +15,6 @@ const SHORT: [&str; 4] = ["--set", "time.end=0.25", "--set", "output.fields=fals
 
 fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
-/// Exit 2, no panic, and the error contains every one of `parts`.
-fn assert_refused(what: &str, out: &Output, parts: &[&str]) {
-    let err = stderr(out);
-    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
-    assert!(err.starts_with("error: "), "{what}: {err}");
-    for part in parts {
-        assert!(err.contains(part), "{what}: wanted {part:?} in {err}");
-    }
-    assert!(!err.contains("panicked"), "{what}: {err}");
 }
 
 #[test]

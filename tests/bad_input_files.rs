@@ -12,17 +12,6 @@ use std::time::{Duration, Instant};
 
 const CHANNEL: &str = "cases/flows/channel.toml";
 
-/// Exit 2, no panic, and the error contains every one of `parts`.
-fn assert_refused(what: &str, out: &Output, parts: &[&str]) {
-    let err = stderr(out);
-    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
-    assert!(err.starts_with("error: "), "{what}: {err}");
-    for part in parts {
-        assert!(err.contains(part), "{what}: wanted {part:?} in {err}");
-    }
-    assert!(!err.contains("panicked"), "{what}: {err}");
-}
-
 /// Runs the binary and checks it did not hang reading (a bound for a hang, not a
 /// measurement).
 fn quick(args: &[&str]) -> Output {

@@ -8,22 +8,11 @@ mod common;
 use common::*;
 
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// Ten steps of the default scene: a finished run in a moment.
 const SHORT: &str = "time.cycles=0.002";
-
-/// Exit 2, no panic, and the error contains every one of `parts`.
-fn assert_refused(what: &str, out: &Output, parts: &[&str]) {
-    let err = stderr(out);
-    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
-    assert!(err.starts_with("error: "), "{what}: {err}");
-    for part in parts {
-        assert!(err.contains(part), "{what}: wanted {part:?} in {err}");
-    }
-    assert!(!err.contains("panicked"), "{what}: {err}");
-}
 
 /// A finished ten-step run of the default scene in `dir`.
 fn short_run(dir: &Path) {

@@ -44,3 +44,14 @@ pub fn copy_dir(from: &Path, to: &Path) {
         }
     }
 }
+
+/// Exit 2, no panic, and the error contains every one of `parts`.
+pub fn assert_refused(what: &str, out: &Output, parts: &[&str]) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
+    assert!(err.starts_with("error: "), "{what}: {err}");
+    for part in parts {
+        assert!(err.contains(part), "{what}: wanted {part:?} in {err}");
+    }
+    assert!(!err.contains("panicked"), "{what}: {err}");
+}
