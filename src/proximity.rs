@@ -212,6 +212,16 @@ mod tests {
         assert_eq!(d, brute);
     }
 
+    /// Reproducible uniform numbers in [0, 1) (a linear congruential generator).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// Brute force over every pair of different curves.
     fn brute(curves: &[Vec<[f64; 2]>]) -> f64 {
         let mut best = f64::INFINITY;
@@ -228,14 +238,8 @@ mod tests {
     }
 
     #[test]
-    fn the_doubled_reach_finds_the_smallest_distance_a_quadratic_search_finds() {
-        let mut seed = 12345u64;
-        let mut next = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+    fn the_tree_finds_the_smallest_distance_a_quadratic_search_finds() {
+        let mut next = uniform(12345);
         for trial in 0..40 {
             // Three curves of random points, some spread, some clustered, at random offsets;
             // negative coordinates included (cells on both sides of zero).
@@ -285,13 +289,7 @@ mod tests {
 
     #[test]
     fn the_cells_find_the_first_meeting_pair_every_pair_finds() {
-        let mut seed = 99u64;
-        let mut next = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(99);
         let mut met = 0;
         for trial in 0..200 {
             // Two random walks with steps of random length (some zero), negative coordinates
